@@ -281,6 +281,32 @@ pub fn folds_of_frequency_response(
     Ok(folds)
 }
 
+/// The folds of the orbit family through a known orbit: the continuation of
+/// [`folds_of_frequency_response`] over a short window, from the orbit through `start` at
+/// forcing phase zero at `from_hz` (shot onto the family first) towards `to_hz`, above or
+/// below it. A stepped-sine sweep's last orbit before its jump is such a start: its branch
+/// ends at a fold within a grid step, which a window of a few steps brackets at a small
+/// fraction of the cost of tracing the whole range. The folds are located and classified as
+/// the whole continuation's are; a window that brackets none gives none.
+pub fn folds_from_orbit(
+    model: &StructuralModel,
+    voltage_v: f64,
+    start: ModalState,
+    from_hz: f64,
+    to_hz: f64,
+    settings: &ContinuationSettings,
+) -> Result<Vec<Fold>> {
+    let window = ContinuationSettings {
+        start_hz: from_hz.min(to_hz),
+        end_hz: from_hz.max(to_hz),
+        ..*settings
+    };
+    check(model, voltage_v, &window)?;
+    let traced = trace_orbits_from(model, voltage_v, Some(start), from_hz, to_hz, settings)?;
+    let (folds, _) = traced.folds(settings, |i| traced.orbit_at(&traced.curve.points[i]))?;
+    Ok(folds)
+}
+
 /// A traced curve of periodic orbits, with what its points are measured with.
 struct TracedOrbits {
     reduced: ReducedModel,
@@ -299,14 +325,34 @@ fn trace_orbits(
     settings: &ContinuationSettings,
 ) -> Result<TracedOrbits> {
     check(model, voltage_v, settings)?;
+    trace_orbits_from(
+        model,
+        voltage_v,
+        None,
+        settings.start_hz,
+        settings.end_hz,
+        settings,
+    )
+}
+
+/// Shooting at `from_hz` from `guess` (default: the linear forced response) and the
+/// pseudo-arclength trace from there towards `to_hz`.
+fn trace_orbits_from(
+    model: &StructuralModel,
+    voltage_v: f64,
+    guess: Option<ModalState>,
+    from_hz: f64,
+    to_hz: f64,
+    settings: &ContinuationSettings,
+) -> Result<TracedOrbits> {
     let scale = scaling(model, voltage_v);
     let tol = tolerances(&model.integration, model.length_m);
-    let start_rad_s = 2.0 * PI * settings.start_hz;
-    let end_rad_s = 2.0 * PI * settings.end_hz;
+    let start_rad_s = 2.0 * PI * from_hz;
+    let end_rad_s = 2.0 * PI * to_hz;
     let reduced = model.reduced(voltage_v).at_drive_rad_s(start_rad_s);
     let first = shoot(
         &reduced,
-        linear_response(&reduced),
+        guess.unwrap_or_else(|| linear_response(&reduced)),
         &scale,
         &settings.arclength.newton,
         tol,

@@ -11,6 +11,7 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::numerics::dopri5::ModalState;
+use crate::structure::continuation;
 use crate::structure::model::StructuralModel;
 
 /// Settings of [`frequency_sweep`].
@@ -55,6 +56,9 @@ pub struct SweepStep {
     pub mean_m: f64,
     /// Forcing cycles integrated at this step until the steady state.
     pub cycles: usize,
+    /// The orbit's state at forcing phase zero (where a fold solve can start from it).
+    #[serde(skip)]
+    pub start: ModalState,
 }
 
 /// A jump of a sweep: the amplitude between two successive steps where the wing left the
@@ -147,6 +151,7 @@ fn sweep_through(
             half_peak_to_peak_m: steady.half_peak_to_peak_m,
             mean_m: steady.mean_m,
             cycles: steady.cycles,
+            start: state,
         };
         on_step(&step);
         steps.push(step);
@@ -215,20 +220,9 @@ pub fn disagree(up: &SweepStep, down: &SweepStep, gap: f64) -> bool {
 /// (up jumps ascending, down jumps descending in frequency).
 pub fn sweep_jumps(up: &[SweepStep], down: &[SweepStep], gap: f64) -> (Vec<Jump>, Vec<Jump>) {
     let n = up.len().min(down.len());
-    let differ: Vec<bool> = (0..n).map(|i| disagree(&up[i], &down[i], gap)).collect();
     let mut up_jumps = Vec::new();
     let mut down_jumps = Vec::new();
-    let mut i = 0;
-    while i < n {
-        if !differ[i] {
-            i += 1;
-            continue;
-        }
-        let first = i;
-        while i + 1 < n && differ[i + 1] {
-            i += 1;
-        }
-        let last = i;
+    for (first, last) in hysteresis_regions(up, down, gap) {
         if last + 1 < n {
             up_jumps.push(Jump {
                 from_hz: up[last].drive_hz,
@@ -245,11 +239,88 @@ pub fn sweep_jumps(up: &[SweepStep], down: &[SweepStep], gap: f64) -> (Vec<Jump>
                 amplitude_after_m: down[first - 1].first_harmonic_m,
             });
         }
-        i += 1;
     }
     down_jumps.reverse();
     (up_jumps, down_jumps)
 }
+
+/// The runs of steps (first, last index, ascending) where an up and a down sweep on one
+/// ascending grid disagree ([`disagree`] with `gap`).
+fn hysteresis_regions(up: &[SweepStep], down: &[SweepStep], gap: f64) -> Vec<(usize, usize)> {
+    let n = up.len().min(down.len());
+    let mut regions = Vec::new();
+    let mut i = 0;
+    while i < n {
+        if !disagree(&up[i], &down[i], gap) {
+            i += 1;
+            continue;
+        }
+        let first = i;
+        while i + 1 < n && disagree(&up[i + 1], &down[i + 1], gap) {
+            i += 1;
+        }
+        regions.push((first, i));
+        i += 1;
+    }
+    regions
+}
+
+/// The folds (upper, lower) (Hz) at the jumps of an up and a down sweep on one ascending grid
+/// (as [`sweep_jumps`] finds them with `gap`), each by [`continuation::folds_from_orbit`] over
+/// a window of [`FOLD_WINDOW_STEPS`] grid steps from the last orbit of the sweep on its
+/// branch, in the sweep's direction: the up sweep leaves its branch where the branch turns
+/// back in frequency (the continuation's upper fold, `FoldTurn::RisingToFalling`), the down
+/// sweep where it turns forward (the lower fold, `FallingToRising`). Of several, the upper
+/// fold is the highest and the lower the lowest, as a continuation's are read. `None` when a
+/// window's continuation fails or brackets no fold of its kind, so that the caller continues
+/// the whole row instead.
+pub fn sweep_folds(
+    model: &StructuralModel,
+    voltage_v: f64,
+    up: &[SweepStep],
+    down: &[SweepStep],
+    gap: f64,
+    settings: &continuation::ContinuationSettings,
+) -> Option<(Option<f64>, Option<f64>)> {
+    use continuation::FoldTurn;
+    let n = up.len().min(down.len());
+    // The fold of kind `turn` from the last step on the branch, `on`, which the sweep left
+    // for `next`.
+    let fold_at = |on: &SweepStep, next: &SweepStep, turn: FoldTurn| {
+        let to_hz = on.drive_hz + FOLD_WINDOW_STEPS * (next.drive_hz - on.drive_hz);
+        let folds = continuation::folds_from_orbit(
+            model,
+            voltage_v,
+            on.start,
+            on.drive_hz,
+            to_hz,
+            settings,
+        )
+        .ok()?;
+        let mut of_kind = folds
+            .iter()
+            .filter(|f| f.turn == turn)
+            .map(|f| f.orbit.drive_hz);
+        of_kind.next()
+    };
+    let (mut upper, mut lower): (Option<f64>, Option<f64>) = (None, None);
+    for (first, last) in hysteresis_regions(up, down, gap) {
+        if last + 1 < n {
+            let f = fold_at(&up[last], &up[last + 1], FoldTurn::RisingToFalling)?;
+            upper = Some(upper.map_or(f, |u| u.max(f)));
+        }
+        if first > 0 {
+            let f = fold_at(&down[first], &down[first - 1], FoldTurn::FallingToRising)?;
+            lower = Some(lower.map_or(f, |l| l.min(f)));
+        }
+    }
+    Some((upper, lower))
+}
+
+/// The window of [`sweep_folds`], in grid steps: the fold lies within the step of the jump,
+/// and one more keeps a fold just past it (the sweep's step can land a little beyond the
+/// fold on a slowly decaying transient) inside.
+pub const FOLD_WINDOW_STEPS: f64 = 2.0;
 
 /// A stepped-sine sweep at voltage V: up from rest at `start_hz` to `end_hz`, then down
 /// again from where the up sweep ended, on one grid of equal steps ([`sweep_up_down`]), and

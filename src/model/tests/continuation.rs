@@ -695,3 +695,52 @@ fn continuation_timings_and_folds() {
         }
     }
 }
+
+/// The folds a map takes from its sweeps' jumps (a short continuation from the sweep's last
+/// orbit before each jump) are the whole continuation's, at voltages from the onset of the
+/// jump region (52.3 V, where a direct fold solve from the sweep's orbit converged to a point
+/// 0.06 Hz away) to 150 V, on the map's default grid (30–60 Hz, 200 frequencies).
+#[test]
+fn folds_from_the_sweeps_are_the_continuations() {
+    use piezowing_model::structure::sweep::{sweep_folds, sweep_up_down};
+    let model = paper_model();
+    let grid: Vec<f64> = (0..200).map(|i| 30.0 + 30.0 * i as f64 / 199.0).collect();
+    let settings = ContinuationSettings {
+        start_hz: 30.0,
+        end_hz: 60.0,
+        ..ContinuationSettings::default()
+    };
+    let gap = SweepSettings::default().hysteresis_gap;
+    for v in [52.311_557_8, 90.0, 120.0, 150.0] {
+        let (up, down) = sweep_up_down(&model, v, &grid, &mut |_| {}).unwrap();
+        let from_sweeps = sweep_folds(&model, v, &up, &down, gap, &settings)
+            .unwrap_or_else(|| panic!("no folds from the sweeps at {v} V"));
+        let folds = folds_of_frequency_response(&model, v, &settings).unwrap();
+        let (upper, lower) = (
+            folds
+                .iter()
+                .filter(|f| {
+                    f.turn == piezowing_model::structure::continuation::FoldTurn::RisingToFalling
+                })
+                .map(|f| f.orbit.drive_hz)
+                .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f)))),
+            folds
+                .iter()
+                .filter(|f| {
+                    f.turn == piezowing_model::structure::continuation::FoldTurn::FallingToRising
+                })
+                .map(|f| f.orbit.drive_hz)
+                .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.min(f)))),
+        );
+        for (name, a, b) in [
+            ("upper", from_sweeps.0, upper),
+            ("lower", from_sweeps.1, lower),
+        ] {
+            let (a, b) = (a.expect(name), b.expect(name));
+            assert!(
+                (a - b).abs() < 1e-6,
+                "{v} V {name}: sweeps {a} Hz, continuation {b} Hz"
+            );
+        }
+    }
+}

@@ -113,21 +113,45 @@ impl MapCell {
     }
 }
 
-/// The fold frequencies of the continuation of Eq. (11) at one voltage (Hz): where the
-/// resonant branch arriving from below ends (`upper_hz`) and where the branch arriving from
-/// above ends (`lower_hz`); absent where no fold lies in the map's range.
+/// The fold frequencies of Eq. (11) at one voltage (Hz): where the resonant branch arriving
+/// from below ends (`upper_hz`) and where the branch arriving from above ends (`lower_hz`);
+/// absent where no fold lies in the map's range.
 ///
-/// The continuation is run on the rows where a fold can be: where the up and down sweeps
-/// disagree at some cell, or multiple scales (Eq. 13) finds several stable states at some
-/// cell (`coexisting_stable_states` fails). Elsewhere (`continued: false`) every cell has one
-/// stable orbit and the row has no fold to draw; the continuation costs about three times a
-/// row's sweeps, so most rows of a map are spared it.
+/// Where the up and down sweeps disagree, each fold is located by the continuation's fold
+/// solve started from the sweep's last orbit before its jump (`structure::sweep::sweep_folds`:
+/// a few Newton iterations instead of tracing the whole curve). Where that fails, or where the
+/// sweeps agree but multiple scales (Eq. 13) finds several stable states at some cell
+/// (`coexisting_stable_states` fails), the continuation of Eq. (11) over the map's range is
+/// run and its folds taken. Elsewhere every cell has one stable orbit and the row has no fold
+/// to draw. `source` says which.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct FoldLine {
     pub upper_hz: Option<f64>,
     pub lower_hz: Option<f64>,
-    /// Whether the continuation was run on this row.
-    pub continued: bool,
+    pub source: FoldSource,
+}
+
+/// How a row's folds were found (see [`FoldLine`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FoldSource {
+    /// No fold can be on the row: nothing was solved.
+    None,
+    /// The fold solve from the sweeps' jumps.
+    Sweeps,
+    /// The continuation over the map's range.
+    Continuation,
+}
+
+impl FoldSource {
+    /// The name in the CSV and JSON.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::None => "none",
+            Self::Sweeps => "sweeps",
+            Self::Continuation => "continuation",
+        }
+    }
 }
 
 /// The first jump of each sweep direction at one voltage (Hz): the midpoint of the grid step

@@ -11,11 +11,14 @@ use piezowing_model::structure::continuation::{folds_of_frequency_response, Cont
 use piezowing_model::structure::exact::ExactWing;
 use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::steady::amplitude_checks;
-use piezowing_model::structure::sweep::{disagree, sweep_jumps, sweep_up_down, SweepStep};
+use piezowing_model::structure::sweep::{
+    disagree, sweep_folds, sweep_jumps, sweep_up_down, SweepStep,
+};
 use piezowing_model::validity::{Validity, COEXISTING};
 
 use super::{
-    CellAero, CellValues, ExactCell, FoldLine, JumpPair, MapCell, MapRow, EXACT_DIFFERENCE_LIMIT,
+    CellAero, CellValues, ExactCell, FoldLine, FoldSource, JumpPair, MapCell, MapRow,
+    EXACT_DIFFERENCE_LIMIT,
 };
 use crate::beyond::fold_frequencies;
 
@@ -126,35 +129,42 @@ pub(super) fn row(s: &Setting, voltage_v: f64, progress: &(dyn Fn(u64) + Sync)) 
     for (i, (u, d)) in up.iter().zip(&down).enumerate() {
         cells.push(cell(s, voltage_v, i, u, d, exact.as_ref())?);
     }
-    // The continuation only where a fold can be: where the sweeps disagree or multiple
-    // scales finds several stable states at some cell. Elsewhere the row has a unique stable
-    // orbit at every cell, and no jump to draw.
+    // Folds only where one can be: where the sweeps disagree (from their jumps, else by the
+    // continuation) or multiple scales finds several stable states at some cell (by the
+    // continuation). Elsewhere the row has a unique stable orbit at every cell.
+    let disagreeing = cells.iter().any(|c| c.down.is_some());
     let coexisting = cells
         .iter()
-        .any(|c| c.down.is_some() || c.up.failed_checks.contains(&COEXISTING.name));
-    let folds = if coexisting {
-        let folds = folds_of_frequency_response(
-            s.model,
-            voltage_v,
-            &ContinuationSettings {
-                start_hz: s.frequencies_hz[0],
-                end_hz: s.frequencies_hz[last],
-                ..ContinuationSettings::default()
-            },
-        )
-        .map_err(|e| e.context(context("the continuation of Eq. (11)")))?;
-        let (upper_hz, lower_hz) = fold_frequencies(&folds);
-        FoldLine {
+        .any(|c| c.up.failed_checks.contains(&COEXISTING.name));
+    let settings = ContinuationSettings {
+        start_hz: s.frequencies_hz[0],
+        end_hz: s.frequencies_hz[last],
+        ..ContinuationSettings::default()
+    };
+    let from_sweeps = disagreeing
+        .then(|| sweep_folds(s.model, voltage_v, &up, &down, s.gap, &settings))
+        .flatten();
+    let folds = match from_sweeps {
+        Some((upper_hz, lower_hz)) => FoldLine {
             upper_hz,
             lower_hz,
-            continued: true,
+            source: FoldSource::Sweeps,
+        },
+        None if disagreeing || coexisting => {
+            let folds = folds_of_frequency_response(s.model, voltage_v, &settings)
+                .map_err(|e| e.context(context("the continuation of Eq. (11)")))?;
+            let (upper_hz, lower_hz) = fold_frequencies(&folds);
+            FoldLine {
+                upper_hz,
+                lower_hz,
+                source: FoldSource::Continuation,
+            }
         }
-    } else {
-        FoldLine {
+        None => FoldLine {
             upper_hz: None,
             lower_hz: None,
-            continued: false,
-        }
+            source: FoldSource::None,
+        },
     };
     Ok(MapRow {
         voltage_v,

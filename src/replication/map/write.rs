@@ -111,9 +111,9 @@ pub fn map_table(map: &ResponseMap) -> Table {
     t
 }
 
-/// The jump lines as a table, one row per voltage: the folds of the continuation and the
-/// first jump of each sweep direction (Hz), empty where there is none; `continuation`: whether
-/// the row was continued (see [`super::FoldLine`]).
+/// The jump lines as a table, one row per voltage: the folds and the first jump of each sweep
+/// direction (Hz), empty where there is none; `folds_by`: how the folds were found (`none`,
+/// `sweeps` or `continuation`, see [`super::FoldLine`]).
 pub fn jumps_table(map: &ResponseMap) -> Table {
     let rows = &map.rows;
     Table::new(&format!("jump lines of {} `{}`", map.file, map.variant))
@@ -127,8 +127,10 @@ pub fn jumps_table(map: &ResponseMap) -> Table {
             rows.iter().map(|r| r.folds.lower_hz).collect(),
         )
         .text(
-            "continuation",
-            rows.iter().map(|r| yes_no(r.folds.continued)).collect(),
+            "folds_by",
+            rows.iter()
+                .map(|r| r.folds.source.name().to_string())
+                .collect(),
         )
         .optional(
             "jump_up_hz",
