@@ -9,7 +9,6 @@
 //! Springer 1993, §II.4 (step-size control).
 
 use crate::error::{Error, Result};
-use crate::numerics::math;
 
 /// A state the integrator can advance: linear combinations, a scaled error norm, a size.
 ///
@@ -270,6 +269,55 @@ pub fn dopri_step<S: OdeState>(sys: &impl System<S>, t: f64, y: &S, h: f64) -> (
 /// 0.9 · (1.8e-4)^(−1/5) ≈ 5.005 (the bound is reached at 0.18^5 ≈ 1.89e-4).
 const LARGEST_FACTOR_ERROR: f64 = 1.8e-4;
 
+/// A step error above which the factor is below its lower bound 0.2: (0.9/0.2)^5.
+const SMALLEST_FACTOR_ERROR: f64 = 1845.28125;
+
+/// 2^(−r/5) for r = 0, …, 4.
+const FIFTH_ROOTS_OF_HALF: [f64; 5] = [
+    1.0,
+    0.870_550_563_296_124_1,
+    0.757_858_283_255_199,
+    0.659_753_955_386_447_1,
+    0.574_349_177_498_517_4,
+];
+
+/// m^(−1/5) on m ∈ [1, 2) as a polynomial in t = 2m − 3: the least-squares fit of degree 5 on
+/// 2000 Chebyshev nodes, relative error below 3e-6 (`the_step_factor_is_the_formulas`).
+const INVERSE_FIFTH_ROOT_ON_OCTAVE: [f64; 6] = [
+    0.922_110_293_581_03,
+    -0.061_476_376_246_531_9,
+    0.012_252_652_087_007_72,
+    -0.002_985_666_034_526_766_5,
+    0.000_909_839_375_336_937_5,
+    -0.000_262_296_383_376_735_3,
+];
+
+/// The step-size factor of the elementary controller, 0.9 e^(−1/5) bounded to [0.2, 5]
+/// (Hairer, Nørsett & Wanner 1993, §II.4, Eq. 4.13), e the scaled error of the step.
+///
+/// Without a call of `pow` (a sixth of a sweep's time): e = m · 2^k with m ∈ [1, 2), and
+/// e^(−1/5) = m^(−1/5) · 2^(−r/5) · 2^(−q) for k = 5q + r, the first factor a polynomial, the
+/// second from a table, the third exact. The factor is a heuristic — 0.9 is — and 3e-6 of it
+/// changes no more than which steps are taken; the operations are IEEE-754's alone, so every
+/// target takes the same steps.
+fn step_factor(e: f64) -> f64 {
+    if e < LARGEST_FACTOR_ERROR {
+        return 5.0;
+    }
+    if !(e <= SMALLEST_FACTOR_ERROR) {
+        return 0.2;
+    }
+    let bits = e.to_bits();
+    let k = ((bits >> 52) & 0x7ff) as i64 - 1023;
+    let m = f64::from_bits((bits & ((1u64 << 52) - 1)) | (1023u64 << 52));
+    let t = 2.0 * m - 3.0;
+    let c = &INVERSE_FIFTH_ROOT_ON_OCTAVE;
+    let root_m = c[0] + t * (c[1] + t * (c[2] + t * (c[3] + t * (c[4] + t * c[5]))));
+    let (q, r) = (k.div_euclid(5), k.rem_euclid(5) as usize);
+    let two_to_minus_q = f64::from_bits(((1023 - q) as u64) << 52);
+    (0.9 * root_m * FIFTH_ROOTS_OF_HALF[r] * two_to_minus_q).clamp(0.2, 5.0)
+}
+
 /// An integrator that keeps its step size (and its stage buffers) between calls.
 #[derive(Debug, Clone)]
 pub struct Integrator<S> {
@@ -328,13 +376,7 @@ impl<S: OdeState> Integrator<S> {
                     state: y.max_abs_coordinate(),
                 });
             }
-            // Below LARGEST_FACTOR_ERROR the factor is at its bound of 5 (0.9 e^(−1/5) > 5
-            // there), the same number without the power.
-            let factor = if e < LARGEST_FACTOR_ERROR {
-                5.0
-            } else {
-                (0.9 * math::powf(e, -0.2)).clamp(0.2, 5.0)
-            };
+            let factor = step_factor(e);
             if e <= 1.0 {
                 t = if last { t_end } else { t + h };
                 let st = &mut self.stages;
@@ -368,6 +410,7 @@ impl<S: OdeState> Integrator<S> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::numerics::math;
 
     /// Harmonic oscillator q̈ = −q: the exact solution is cos t.
     struct Harmonic;
@@ -414,6 +457,23 @@ mod tests {
         ib.advance(&Harmonic, 0.0, &mut b, t_end).unwrap();
         assert_eq!(ia.stats, ib.stats);
         assert_eq!((a.q, a.q_dot), (b.0[0], b.0[1]));
+    }
+
+    /// The factor without `pow` is the formula's to 3e-6 over the whole range where it is not
+    /// at a bound, and at the bounds beyond it.
+    #[test]
+    fn the_step_factor_is_the_formulas() {
+        let formula = |e: f64| (0.9 * math::powf(e, -0.2)).clamp(0.2, 5.0);
+        let mut e = 1e-6;
+        while e < 1e5 {
+            let (a, b) = (step_factor(e), formula(e));
+            assert!((a / b - 1.0).abs() < 3e-6, "{e}: {a} against {b}");
+            e *= 1.001_234_5;
+        }
+        for e in [f64::MIN_POSITIVE, 0.0, 2e3, 1e300, f64::INFINITY] {
+            assert_eq!(step_factor(e), formula(e), "{e}");
+        }
+        assert_eq!(step_factor(f64::NAN), 0.2);
     }
 
     /// Below the threshold the factor of the formula is at its upper bound, so skipping the
