@@ -119,9 +119,109 @@ impl Quadrature {
     }
 }
 
+/// The running integral F(x) = ∫ₐˣ g of a smooth g on [a, b] from g at n Chebyshev points of
+/// the first kind: g's Chebyshev interpolant integrated term by term, ∫Tₖ = Tₖ₊₁/(2(k+1)) −
+/// Tₖ₋₁/(2(k−1)), and summed by Clenshaw's recurrence (Trefethen 2013, *Approximation Theory
+/// and Approximation Practice*, ch. 3 and 19). Exact for polynomials of degree below n; for an
+/// analytic g the error falls geometrically with n. One set of n values serves every x, where
+/// a Gauss rule on [a, x] would evaluate g afresh for each.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RunningIntegral {
+    a: f64,
+    b: f64,
+    /// Chebyshev coefficients C₁, …, Cₙ of F in t = (2x − a − b)/(b − a), times (b − a)/2.
+    coefficients: Vec<f64>,
+    /// F(a) of the series, subtracted so that F(a) = 0.
+    at_start: f64,
+}
+
+impl RunningIntegral {
+    /// The running integral of `g` on [a, b] from n ≥ 2 values of g.
+    pub fn new(a: f64, b: f64, n: usize, g: impl Fn(f64) -> f64) -> Self {
+        let n = n.max(2);
+        let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+        let angles: Vec<f64> = (0..n)
+            .map(|j| std::f64::consts::PI * (j as f64 + 0.5) / n as f64)
+            .collect();
+        let nodes: Vec<f64> = angles
+            .iter()
+            .map(|&t| crate::numerics::math::cos(t))
+            .collect();
+        let values: Vec<f64> = nodes.iter().map(|&t| g(mid + half * t)).collect();
+        // c_k = (2/n) Σ_j g(t_j) T_k(t_j), T_k(t_j) by the three-term recurrence.
+        let mut c = vec![0.0; n + 2];
+        for (&t, &v) in nodes.iter().zip(&values) {
+            let (mut previous, mut current) = (1.0, t);
+            c[0] += v;
+            c[1] += v * t;
+            for ck in c.iter_mut().take(n).skip(2) {
+                let next = 2.0 * t * current - previous;
+                *ck += v * next;
+                previous = current;
+                current = next;
+            }
+        }
+        for ck in c.iter_mut().take(n) {
+            *ck *= 2.0 / n as f64;
+        }
+        // g ≈ c₀/2 + Σ c_k T_k, so F's coefficients are C_k = (c_{k−1} − c_{k+1})/(2k).
+        let coefficients: Vec<f64> = (1..=n)
+            .map(|k| half * (c[k - 1] - c[k + 1]) / (2.0 * k as f64))
+            .collect();
+        let mut running = Self {
+            a,
+            b,
+            coefficients,
+            at_start: 0.0,
+        };
+        running.at_start = running.series(-1.0);
+        running
+    }
+
+    /// Σ C_k T_k(t) by Clenshaw's recurrence.
+    fn series(&self, t: f64) -> f64 {
+        let (mut b1, mut b2) = (0.0, 0.0);
+        for &ck in self.coefficients.iter().rev() {
+            let b0 = ck + 2.0 * t * b1 - b2;
+            b2 = b1;
+            b1 = b0;
+        }
+        // With b₁, b₂ of the recurrence over k = n, …, 1 and no T₀ term: t b₁ − b₂.
+        t * b1 - b2
+    }
+
+    /// ∫ₐˣ g for x in [a, b].
+    pub fn at(&self, x: f64) -> f64 {
+        let t = (2.0 * x - self.a - self.b) / (self.b - self.a);
+        self.series(t) - self.at_start
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Exact for a polynomial below its degree; to rounding for an analytic function against
+    /// its antiderivative; zero at the start.
+    #[test]
+    fn the_running_integral_is_the_antiderivative() {
+        let cubic = RunningIntegral::new(0.5, 2.0, 4, |x| 3.0 * x * x - x + 2.0);
+        let exact = |x: f64| (x * x * x - 0.5 * x * x + 2.0 * x) - (0.125 - 0.125 + 1.0);
+        for x in [0.5, 0.7, 1.3, 2.0] {
+            assert!((cubic.at(x) - exact(x)).abs() < 1e-14, "{x}");
+        }
+        let g = RunningIntegral::new(0.0, 0.03, 32, |x| (40.0 * x).cosh().powi(2));
+        let exact = |x: f64| 0.5 * x + (80.0 * x).sinh() / 160.0;
+        for i in 0..=30 {
+            let x = 0.001 * i as f64;
+            let (a, b) = (g.at(x), exact(x));
+            assert!(
+                (a - b).abs() <= 1e-14 * b.abs().max(1e-3),
+                "{x}: {a} against {b}"
+            );
+        }
+        assert_eq!(g.at(0.0), 0.0);
+    }
 
     #[test]
     fn gauss_legendre_integrates_polynomials_exactly() {

@@ -14,7 +14,7 @@
 //! - the piezo moment M_p(t) on [l1, l2] does work M_p [ψ(l2) − ψ(l1)], giving k4 (linear)
 //!   and k1 (quadratic, from ψ ≈ v' + v'³/6).
 
-use crate::numerics::quadrature::Quadrature;
+use crate::numerics::quadrature::{Quadrature, RunningIntegral};
 use crate::structure::modes::ModeShape;
 use crate::structure::options::PiezoQuadratic;
 use crate::structure::section::SectionModel;
@@ -56,44 +56,55 @@ fn rule(sections: &SectionModel) -> Vec<(f64, f64)> {
     out
 }
 
-/// ∫₀ˢ φ'² ds' (1/m), the shortening integral of Eq. (3), for any s: each segment by its own
-/// composite rule up to s, the whole segments below s computed once.
+/// ∫₀ˢ φ'² ds' (1/m), the shortening integral of Eq. (3), for any s: over each segment the
+/// running integral of its Chebyshev interpolant ([`RunningIntegral`], [`SHORTENING_POINTS`]
+/// values of φ'² per segment, converged to rounding: `the_shortening_integral_is_converged`),
+/// the whole segments below s added.
 struct ShorteningIntegral<'a> {
-    mode: &'a ModeShape,
     sections: &'a SectionModel,
+    /// Per segment, the running integral over it.
+    running: Vec<RunningIntegral>,
     /// The integral over each whole segment.
     whole: Vec<f64>,
 }
 
+/// Chebyshev points per segment of the shortening integral: φ' is a sum of circular and
+/// hyperbolic functions of βs with βl below 2 on the first mode, whose interpolant converges
+/// to rounding well before 32 points.
+const SHORTENING_POINTS: usize = 32;
+
 impl<'a> ShorteningIntegral<'a> {
-    fn new(mode: &'a ModeShape, sections: &'a SectionModel) -> Self {
+    fn new(mode: &ModeShape, sections: &'a SectionModel) -> Self {
+        let running: Vec<RunningIntegral> = sections
+            .segments
+            .iter()
+            .map(|g| {
+                RunningIntegral::new(g.start_m, g.end_m, SHORTENING_POINTS, |x| {
+                    mode.slope(x).powi(2)
+                })
+            })
+            .collect();
         let whole = sections
             .segments
             .iter()
-            .map(|g| Self::over(mode, g.start_m, g.end_m))
+            .zip(&running)
+            .map(|(g, r)| r.at(g.end_m))
             .collect();
         Self {
-            mode,
             sections,
+            running,
             whole,
         }
     }
 
-    fn over(mode: &ModeShape, a: f64, b: f64) -> f64 {
-        Quadrature::composite(a, b, 2, 12).integrate(|x| mode.slope(x).powi(2))
-    }
-
     fn at(&self, s: f64) -> f64 {
         let mut total = 0.0;
-        for (g, whole) in self.sections.segments.iter().zip(&self.whole) {
+        let segments = self.sections.segments.iter().zip(&self.whole);
+        for ((g, whole), running) in segments.zip(&self.running) {
             if g.start_m >= s {
                 break;
             }
-            total += if g.end_m <= s {
-                *whole
-            } else {
-                Self::over(self.mode, g.start_m, s)
-            };
+            total += if g.end_m <= s { *whole } else { running.at(s) };
         }
         total
     }
@@ -143,3 +154,36 @@ pub fn galerkin_coefficients(
     }
 }
 // ANCHOR_END: galerkin
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::structure::fixtures::consistent_model;
+
+    /// The running integral of φ'² equals composite Gauss–Legendre on [start, s] (2 panels of
+    /// 12 points, converged for these smooth integrands) to 1e-14 of the whole, at every node
+    /// of the Galerkin rule, on the stepped beam of `consistent`.
+    #[test]
+    fn the_shortening_integral_is_converged() {
+        let model = consistent_model();
+        let (sections, mode) = (&model.sections, &model.mode);
+        let running = ShorteningIntegral::new(mode, sections);
+        let gauss = |a: f64, b: f64| {
+            Quadrature::composite(a, b, 2, 12).integrate(|x| mode.slope(x).powi(2))
+        };
+        let total = gauss(0.0, model.length_m);
+        for (s, _) in rule(sections) {
+            let mut reference = 0.0;
+            for g in &sections.segments {
+                if g.start_m < s {
+                    reference += gauss(g.start_m, g.end_m.min(s));
+                }
+            }
+            let got = running.at(s);
+            assert!(
+                (got - reference).abs() < 1e-14 * total,
+                "{s}: {got} against {reference}"
+            );
+        }
+    }
+}
