@@ -9,10 +9,15 @@
 #     jid=$(sbatch --parsable scripts/sensitivity-slurm.sh)
 #     sbatch --dependency=afterok:$jid --export=ALL,MERGE=1 scripts/sensitivity-slurm.sh
 #
-# Settings by environment (defaults in brackets): VARIANT [consistent], BASE_SAMPLES [65536],
-# SEED [0], SHARDS [64, must equal the array size], SHARD_DIR [shards], OUT [data],
-# PIEZOWING [piezowing]. The exact-wing variant is chosen the same way once it is a
-# configuration of the wing file.
+# Settings by environment (defaults in brackets): VARIANT [consistent], MODEL [single; or
+# exact:64, modes:4: the model form of the tips], BASE_SAMPLES [65536], SEED [0], SHARDS [64,
+# must equal the array size], SHARD_DIR [shards], OUT [data], PIEZOWING [piezowing].
+# The exact wing's study of 10^5 samples (N = 131072, 1 703 936 rows; the cost per row on a
+# 2-core machine is in the book's performance chapter) as 1024 tasks:
+#     jid=$(MODEL=exact:64 BASE_SAMPLES=131072 SHARDS=1024 sbatch --parsable --array=0-1023 \
+#         --time=04:00:00 scripts/sensitivity-slurm.sh)
+#     MODEL=exact:64 BASE_SAMPLES=131072 SHARDS=1024 sbatch --dependency=afterok:$jid \
+#         --export=ALL,MERGE=1 scripts/sensitivity-slurm.sh
 #SBATCH --job-name=piezowing-sensitivity
 #SBATCH --array=0-63
 #SBATCH --cpus-per-task=4
@@ -21,6 +26,7 @@
 set -euo pipefail
 
 VARIANT=${VARIANT:-consistent}
+MODEL=${MODEL:-single}
 BASE_SAMPLES=${BASE_SAMPLES:-65536}
 SEED=${SEED:-0}
 SHARDS=${SHARDS:-64}
@@ -29,15 +35,17 @@ OUT=${OUT:-data}
 PIEZOWING=${PIEZOWING:-piezowing}
 export RAYON_NUM_THREADS=${SLURM_CPUS_PER_TASK:-1}
 mkdir -p "$SHARD_DIR"
+NAME=$VARIANT
+[[ "$MODEL" == single ]] || NAME="$VARIANT-${MODEL//:/}"
 
-common=(sensitivity --variant "$VARIANT" --base-samples "$BASE_SAMPLES" --seed "$SEED")
+common=(sensitivity --variant "$VARIANT" --model "$MODEL" --base-samples "$BASE_SAMPLES" --seed "$SEED")
 if [[ "${MERGE:-0}" == 1 ]]; then
     files=()
     for ((k = 0; k < SHARDS; k++)); do
-        files+=("$SHARD_DIR/$VARIANT-$k-of-$SHARDS.jsonl")
+        files+=("$SHARD_DIR/$NAME-$k-of-$SHARDS.jsonl")
     done
     exec "$PIEZOWING" "${common[@]}" --merge "${files[@]}" --out "$OUT"
 fi
 k=${SLURM_ARRAY_TASK_ID:?run as an array job (sbatch), or set SLURM_ARRAY_TASK_ID}
 exec "$PIEZOWING" "${common[@]}" --shard "$k/$SHARDS" \
-    --shard-out "$SHARD_DIR/$VARIANT-$k-of-$SHARDS.jsonl"
+    --shard-out "$SHARD_DIR/$NAME-$k-of-$SHARDS.jsonl"

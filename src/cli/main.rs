@@ -261,6 +261,11 @@ pub enum Command {
         /// Strips of the span integral (default: the file's).
         #[arg(long)]
         strips: Option<usize>,
+        /// The model form of the tip amplitudes: single (the default: the configuration's
+        /// single mode), modes:N (2 to 8) or exact[:LINKS] (4 to 512), each judged by its
+        /// convergence check per sample; the files are named after it (sensitivity_consistent_exact64.csv).
+        #[arg(long, value_name = "FORM", default_value = "single")]
+        model: String,
         /// Evaluate only shard K/N of the rows, into --shard-out.
         #[arg(
             long,

@@ -3,6 +3,7 @@
 
 use std::path::PathBuf;
 
+use piezowing_replication::api::forms::ModelForm;
 use piezowing_replication::api::sensitivity::{
     study, SensitivityAnswer, SensitivityQuestion, StudyRun,
 };
@@ -18,6 +19,8 @@ pub struct Args {
     pub variant: String,
     /// (base samples, seed, phase points, strips)
     pub settings: (usize, u32, Option<usize>, Option<usize>),
+    /// `--model`: the form of the tip amplitudes.
+    pub model: String,
     pub shard: Option<(String, PathBuf)>,
     pub merge: Vec<PathBuf>,
     pub out: Option<PathBuf>,
@@ -50,6 +53,7 @@ pub fn run(json: bool, input: &InputArgs, a: Args) -> Result<()> {
             resamples: 100,
             phase_points,
             strips,
+            model: ModelForm::parse("--model", &a.model)?,
         },
         run,
         command: format!("piezowing {}", command.join(" ")),

@@ -5,7 +5,7 @@
 //! limit of links/4, links/2, links at the highest voltage). A form that cannot answer (no
 //! steady state) is an error naming the form and the voltage, never a number.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use piezowing_model::error::{Error, Result};
 use piezowing_model::motion::tip_over_length_angle_rad;
@@ -20,8 +20,8 @@ use crate::beyond::{
 use crate::map::EXACT_LINKS;
 
 /// The model form a question is answered with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Default)]
-#[serde(tag = "kind", rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
 pub enum ModelForm {
     /// The configuration's single mode, Eq. (11), by its amplitude source (multiple scales,
     /// time integration, or auto).
@@ -75,6 +75,11 @@ impl ModelForm {
             }
             f => Ok(f),
         }
+    }
+
+    /// The configuration's single mode (the default form).
+    pub fn is_single(&self) -> bool {
+        *self == ModelForm::Single
     }
 
     /// The spelling `parse` reads.

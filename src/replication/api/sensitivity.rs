@@ -77,10 +77,10 @@ pub fn study(q: &SensitivityQuestion, progress: RowProgress) -> Result<Sensitivi
             rows: study.rows,
             failed_rows: study.failed_rows,
             written: vec![
-                out.join(format!("sensitivity_{}.csv", q.variant))
+                out.join(format!("sensitivity_{}.csv", study.name()))
                     .display()
                     .to_string(),
-                out.join(format!("uncertainty_{}.csv", q.variant))
+                out.join(format!("uncertainty_{}.csv", study.name()))
                     .display()
                     .to_string(),
                 sidecar.display().to_string(),

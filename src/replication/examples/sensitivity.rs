@@ -42,6 +42,7 @@ fn run() -> piezowing_replication::model::error::Result<()> {
         resamples: 100,
         phase_points: args.get(4).map(|_| number(4, "0")).transpose()?,
         strips: args.get(5).map(|_| number(5, "0")).transpose()?,
+        ..StudySettings::default()
     };
     let out = std::path::PathBuf::from(arg(3, "data"));
     let source = DataSource::discover()?;

@@ -13,6 +13,7 @@ use piezowing_model::structure::options::AmplitudeSource;
 use piezowing_model::structure::steady::{amplitude_checks, steady_result};
 use piezowing_model::validity::{Validity, COEXISTING, MMS_DETUNING, MMS_NONLINEAR_SHIFT};
 
+use crate::api::forms::{form_answer, ModelForm};
 use crate::context::wing_aerodynamics;
 use crate::inputs::case::{validate_case, CaseFile};
 use crate::inputs::targets::PaperTargets;
@@ -107,6 +108,8 @@ pub struct Evaluator<'a> {
     pub phase_points: Option<usize>,
     /// Strips of strip integration (the wing file's unless the settings change it).
     pub strips: Option<usize>,
+    /// The model form of the tip amplitudes.
+    pub form: ModelForm,
 }
 
 impl Evaluator<'_> {
@@ -161,8 +164,8 @@ impl Evaluator<'_> {
         let mut valid = vec![true];
         let mut branches = vec![];
         let mut lifts = vec![];
-        for &v in &self.outputs.voltages_v {
-            let (tip, verdict, branch) = amplitude(&resolved, v)?;
+        let tips = self.tips(&resolved)?;
+        for (tip, verdict, branch) in tips {
             out.push(tip * 1e3);
             out.push(model.flapping_angle_rad(tip).to_degrees());
             valid.extend([verdict.ok, verdict.ok]);
@@ -191,6 +194,29 @@ impl Evaluator<'_> {
             });
         }
         Ok((out, valid, branches))
+    }
+}
+
+impl Evaluator<'_> {
+    /// The tip amplitude (m), its verdict and its branch at each of the outputs' voltages, in
+    /// the study's model form: the single mode's by [`amplitude`]; a better form's by
+    /// `api::forms::form_answer` (its tips swept over the voltages and judged by its
+    /// convergence check), its branch the single mode's multiple-scales state nearest to it.
+    fn tips(&self, resolved: &ResolvedVariant) -> Result<Vec<(f64, Validity, BranchKind)>> {
+        let voltages = &self.outputs.voltages_v;
+        let Some(answer) = form_answer(&resolved.model, self.form, voltages)? else {
+            return voltages.iter().map(|&v| amplitude(resolved, v)).collect();
+        };
+        let model = &resolved.model;
+        Ok(answer
+            .results
+            .into_iter()
+            .map(|r| {
+                let (_, branches) = model.mms_at(r.voltage_v, model.drive_rad_s);
+                let branch = branch_of(&branches, r.tip_amplitude_m);
+                (r.tip_amplitude_m, r.validity, branch)
+            })
+            .collect())
     }
 }
 

@@ -202,20 +202,21 @@ pub fn write_figures(study: &Study, dir: &Path) -> Result<()> {
     let n = study.design.base_samples;
     let t1 = format!(
         "Sobol indices of `{}`: S1 (blue), ST (red), 95% bootstrap intervals; N = {n}, seed {}",
-        study.variant, study.design.seed
+        study.name(),
+        study.design.seed
     );
     let t2 = format!(
         "Distributions of `{}`: nominal (black), paper (red dashed), 5-95% (grey); N = {n}",
-        study.variant
+        study.name()
     );
     write_pair(
-        &dir.join(format!("sensitivity_{}", study.variant)),
+        &dir.join(format!("sensitivity_{}", study.name())),
         study,
         &t1,
         Kind::Indices,
     )?;
     write_pair(
-        &dir.join(format!("uncertainty_{}", study.variant)),
+        &dir.join(format!("uncertainty_{}", study.name())),
         study,
         &t2,
         Kind::Distributions,

@@ -32,7 +32,7 @@ pub fn sensitivity_table(study: &Study) -> Table {
         }
     }
     let [s1, s1c, st, stc] = cols;
-    Table::new(&format!("sensitivity_{}", study.variant))
+    Table::new(&format!("sensitivity_{}", study.name()))
         .text("output", out)
         .text("input", input)
         .optional("S1", s1)
@@ -47,7 +47,7 @@ pub fn uncertainty_table(study: &Study) -> Table {
     let dist = |f: fn(&super::study::Summary) -> f64| {
         o.iter().map(|x| x.distribution.as_ref().map(f)).collect()
     };
-    Table::new(&format!("uncertainty_{}", study.variant))
+    Table::new(&format!("uncertainty_{}", study.name()))
         .text("output", o.iter().map(|x| x.output.clone()).collect())
         .text("unit", o.iter().map(|x| x.unit.clone()).collect())
         .optional("nominal", o.iter().map(|x| x.nominal).collect())
@@ -65,7 +65,7 @@ pub fn uncertainty_table(study: &Study) -> Table {
 
 /// Write the study's CSVs, its JSON and its figures into `dir`.
 pub fn write_study(study: &Study, dir: &Path) -> Result<()> {
-    let v = &study.variant;
+    let v = &study.name();
     write_atomic(
         &dir.join(format!("sensitivity_{v}.csv")),
         &csv_bytes(&sensitivity_table(study))?,
@@ -140,7 +140,7 @@ pub fn read_sidecar(path: &Path) -> Result<Sidecar> {
 pub fn record_study(path: &Path, study: &Study, command: &str, wall_time_s: f64) -> Result<()> {
     let mut s = read_sidecar(path)?;
     s.studies.insert(
-        study.variant.clone(),
+        study.name(),
         Record {
             command: command.into(),
             settings: study.settings,

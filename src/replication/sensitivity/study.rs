@@ -13,6 +13,7 @@ use piezowing_model::error::{Error, Result};
 use super::evaluate::{BranchKind, Evaluator, Outputs, Row};
 use super::indices::{blocks, reported, sobol_indices, Block, Reported, BOOTSTRAP_RESAMPLES};
 use super::saltelli::Design;
+use crate::api::forms::ModelForm;
 use crate::inputs::case::{load_case_file, validate_case, CaseFile};
 use crate::inputs::source::SourceText;
 use crate::inputs::targets::PaperTargets;
@@ -35,6 +36,10 @@ pub struct StudySettings {
     pub phase_points: Option<usize>,
     /// Strips of strip integration along the span; `None`: the wing file's.
     pub strips: Option<usize>,
+    /// The model form of the tip amplitudes (default: the single mode, then left out of the
+    /// record and the digest, as before the field existed).
+    #[serde(default, skip_serializing_if = "ModelForm::is_single")]
+    pub model: ModelForm,
 }
 
 impl Default for StudySettings {
@@ -45,6 +50,7 @@ impl Default for StudySettings {
             resamples: BOOTSTRAP_RESAMPLES,
             phase_points: None,
             strips: None,
+            model: ModelForm::Single,
         }
     }
 }
@@ -148,6 +154,7 @@ pub fn prepare<'a>(
             aero_options,
             phase_points: settings.phase_points,
             strips: settings.strips,
+            form: settings.model,
         },
         inputs: chosen,
         digest,
@@ -278,6 +285,22 @@ pub struct Study {
     pub failures: Vec<(usize, String)>,
     pub outputs: Vec<OutputStudy>,
     pub notes: Vec<String>,
+}
+
+impl Study {
+    /// The study's name in its files and its record: the configuration, and the model form
+    /// where it is not the single mode (`consistent`, `consistent_exact64`, `paper_modes4`).
+    pub fn name(&self) -> String {
+        study_name(&self.variant, &self.settings)
+    }
+}
+
+/// See [`Study::name`].
+pub fn study_name(variant: &str, settings: &StudySettings) -> String {
+    match settings.model {
+        ModelForm::Single => variant.to_string(),
+        form => format!("{variant}_{}", form.spelling().replace(':', "")),
+    }
 }
 
 /// Relative spread below which an output counts as not varying (the calibrated tip: equal to

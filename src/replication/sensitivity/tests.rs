@@ -34,7 +34,43 @@ fn settings(n: usize) -> StudySettings {
         resamples: 20,
         phase_points: Some(64),
         strips: Some(8),
+        model: crate::api::forms::ModelForm::Single,
     }
+}
+
+/// A better model form: its tips in the study (the exact wing's nominal tip is the exact
+/// wing's `structure` answer), its files named after it, its record keyed by that name, and
+/// its digest apart from the single mode's.
+#[test]
+fn a_model_form_study_is_named_after_its_form() {
+    use crate::api::forms::{form_answer, ModelForm};
+    let inputs = inputs();
+    let form = ModelForm::Exact { links: 8 };
+    let s = StudySettings {
+        model: form,
+        ..settings(2)
+    };
+    let study = sensitivity(&inputs, "consistent", &s, &|_, _| {}).unwrap();
+    assert_eq!(study.name(), "consistent_exact8");
+    assert_ne!(study.digest, study::digest(&inputs, "consistent", &settings(2)));
+    let case = crate::inputs::case::validate_case(&inputs.file, &inputs.wing).unwrap();
+    let resolved =
+        crate::resolve::resolve_variant(&case, "consistent", &inputs.targets).unwrap();
+    let exact = form_answer(&resolved.model, form, &[90.0, 120.0])
+        .unwrap()
+        .unwrap();
+    let tip = study
+        .outputs
+        .iter()
+        .find(|o| o.output == "tip_amplitude_120V")
+        .unwrap();
+    assert_eq!(tip.nominal, Some(exact.results[1].tip_amplitude_m * 1e3));
+    let dir = temp("form");
+    write_study(&study, &dir).unwrap();
+    assert!(dir.join("sensitivity_consistent_exact8.csv").is_file());
+    assert!(dir.join("uncertainty_consistent_exact8.csv").is_file());
+    assert!(!dir.join("sensitivity_consistent.csv").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 #[test]
@@ -177,6 +213,7 @@ fn sensitivity_timing_consistent() {
         resamples: 100,
         phase_points: phase,
         strips,
+        ..StudySettings::default()
     };
     let t = std::time::Instant::now();
     let study = sensitivity(&inputs, "consistent", &s, &|_, _| {}).unwrap();
