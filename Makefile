@@ -66,6 +66,8 @@ bench-report:
 	  echo; if python3 -c "import scipy" 2>/dev/null; then \
 	    echo "SciPy comparison, \`python3 bench/scipy_dop853.py\`:"; echo; \
 	    python3 bench/scipy_dop853.py; \
+	    echo; echo "SciPy comparison of the exact wing, \`python3 bench/scipy_exact.py\`:"; echo; \
+	    python3 bench/scipy_exact.py; \
 	  else echo "SciPy is not installed here: \`pip install scipy\`, then \`make bench-report\`."; fi; \
 	} > book/src/generated/benchmarks.md
 	@cat book/src/generated/benchmarks.md
