@@ -69,6 +69,28 @@ def sensitivity_line(binary, sidecar, tmp):
             f"(user + sys) on {os.cpu_count() or 1} cores: {1e3 * cpu / rows:.2f} ms of CPU per row.")
 
 
+def exact_study_line(binary, tmp):
+    """The exact wing's study: a small `consistent` study with `--model exact:64` timed, its CPU
+    time per row, and what a study of 10^5 samples (N = 2^17) would need on a cluster."""
+    n = 4
+    wall, cpu = timed_cpu([binary, "sensitivity", "--variant", "consistent", "--model", "exact:64",
+                           "--base-samples", str(n), "--seed", "0", "--phase-points", "64", "--strips", "8",
+                           "--out", tmp])
+    with open(os.path.join(tmp, "sensitivity_consistent_exact64.json"), encoding="utf-8") as f:
+        rows = json.load(f)["rows"]
+    per_row = cpu / rows
+    big_n, shards = 1 << 17, 1024
+    big_rows = big_n * (rows // n)
+    cpu_hours = per_row * big_rows / 3600
+    return (f"- The exact wing's study (`piezowing sensitivity --variant consistent --model exact:64`: each row "
+            f"the 64-link wing at 90 and 120 V, judged by its convergence in links, 16, 32 and 64 links at "
+            f"120 V): {rows} rows (N = {n}) in {wall:.1f} s wall and {cpu:.1f} s CPU, {per_row:.2f} s of CPU "
+            f"per row. 10^5 samples (N = 2^17 = {big_n}, {big_rows} rows) would take {cpu_hours:.0f} CPU hours: "
+            f"as {shards} shards of a Slurm array (`MODEL=exact:64 BASE_SAMPLES={big_n} SHARDS={shards} sbatch "
+            f"--array=0-{shards - 1} scripts/sensitivity-slurm.sh`, then the same with `MERGE=1`), "
+            f"{60 * cpu_hours / shards:.0f} CPU minutes per shard.")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", required=True)
@@ -93,6 +115,7 @@ def main():
                             for _ in range(args.repeat)), key=lambda t: t[0]))
                 for name, flags in MAPS]
         study = sensitivity_line(args.bin, args.sidecar, tmp) if args.with_sensitivity else None
+        exact_study = exact_study_line(args.bin, tmp) if args.with_sensitivity else None
     cores = os.cpu_count() or 1
     lines = [f"- Computing every figure, data file and fragment (`piezowing figures`, once built): "
              f"{whole:.1f} s on {cores} cores (best of {args.repeat}).",
@@ -115,6 +138,8 @@ def main():
     lines.append("")
     if study:
         lines.append(study)
+    if exact_study:
+        lines.append(exact_study)
     if args.with_tests:
         t = timed(["cargo", "test", "--release", "--workspace"])
         lines.append(f"- The Rust test suite (`cargo test --release --workspace`, once built): {t:.1f} s.")
