@@ -178,7 +178,10 @@ fn map_row(c: &mut Criterion) {
         .expect("the paper configuration resolves");
     let request = MapRequest::new((30.0, 60.0, MAP_ROW_FREQUENCIES), (120.0, 120.0, 1));
     let row = response_map(&case, &variant, &request, &|_| {}).expect("the map row");
-    assert!(row.rows[0].folds.continued);
+    assert_ne!(
+        row.rows[0].folds.source,
+        piezowing_replication::map::FoldSource::None
+    );
     c.bench_function("map_row_200_cells_120v", |b| {
         b.iter(|| response_map(&case, &variant, black_box(&request), &|_| {}).expect("map row"))
     });

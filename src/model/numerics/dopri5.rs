@@ -304,7 +304,7 @@ fn step_factor(e: f64) -> f64 {
     if e < LARGEST_FACTOR_ERROR {
         return 5.0;
     }
-    if !(e <= SMALLEST_FACTOR_ERROR) {
+    if e > SMALLEST_FACTOR_ERROR || e.is_nan() {
         return 0.2;
     }
     let bits = e.to_bits();

@@ -281,13 +281,14 @@ pub fn folds_of_frequency_response(
     Ok(folds)
 }
 
-/// The folds of the orbit family through a known orbit: the continuation of
-/// [`folds_of_frequency_response`] over a short window, from the orbit through `start` at
-/// forcing phase zero at `from_hz` (shot onto the family first) towards `to_hz`, above or
-/// below it. A stepped-sine sweep's last orbit before its jump is such a start: its branch
-/// ends at a fold within a grid step, which a window of a few steps brackets at a small
-/// fraction of the cost of tracing the whole range. The folds are located and classified as
-/// the whole continuation's are; a window that brackets none gives none.
+/// The folds of the orbit family through a known orbit, as (turn, drive frequency in Hz):
+/// the continuation of [`folds_of_frequency_response`] over a short window, from the orbit
+/// through `start` at forcing phase zero at `from_hz` (shot onto the family first) towards
+/// `to_hz`, above or below it, each turning point located by the same bordered fold solve and
+/// classified the same way (only the orbits' measures and stabilities are not computed). A
+/// stepped-sine sweep's last orbit before its jump is such a start: its branch ends at a fold
+/// within a grid step, which a window of a few steps brackets at a small fraction of the cost
+/// of tracing the whole range. A window that brackets no fold gives none.
 pub fn folds_from_orbit(
     model: &StructuralModel,
     voltage_v: f64,
@@ -295,7 +296,7 @@ pub fn folds_from_orbit(
     from_hz: f64,
     to_hz: f64,
     settings: &ContinuationSettings,
-) -> Result<Vec<Fold>> {
+) -> Result<Vec<(FoldTurn, f64)>> {
     let window = ContinuationSettings {
         start_hz: from_hz.min(to_hz),
         end_hz: from_hz.max(to_hz),
@@ -303,8 +304,32 @@ pub fn folds_from_orbit(
     };
     check(model, voltage_v, &window)?;
     let traced = trace_orbits_from(model, voltage_v, Some(start), from_hz, to_hz, settings)?;
-    let (folds, _) = traced.folds(settings, |i| traced.orbit_at(&traced.curve.points[i]))?;
-    Ok(folds)
+    let points = &traced.curve.points;
+    traced
+        .curve
+        .turning_points
+        .iter()
+        .map(|&i| {
+            let (fold, _) = fold_between(
+                &traced.reduced,
+                &traced.scale,
+                &points[i],
+                &points[i + 1],
+                settings,
+                traced.tol,
+            )?;
+            Ok((turn_after(&points[i]), fold.drive_rad_s / (2.0 * PI)))
+        })
+        .collect()
+}
+
+/// The kind of the fold after a point of the curve, from the direction of its tangent.
+fn turn_after(p: &CurvePoint) -> FoldTurn {
+    if p.tangent[2] > 0.0 {
+        FoldTurn::RisingToFalling
+    } else {
+        FoldTurn::FallingToRising
+    }
 }
 
 /// A traced curve of periodic orbits, with what its points are measured with.
@@ -414,11 +439,7 @@ impl TracedOrbits {
             )?;
             folds.push(Fold {
                 orbit,
-                turn: if points[i].tangent[2] > 0.0 {
-                    FoldTurn::RisingToFalling
-                } else {
-                    FoldTurn::FallingToRising
-                },
+                turn: turn_after(&points[i]),
                 after_point: i,
                 stable_before: point(i)?.stable,
                 stable_after: point(i + 1)?.stable,

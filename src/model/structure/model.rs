@@ -6,7 +6,7 @@ use std::f64::consts::PI;
 
 use crate::error::{Error, Result};
 use crate::motion::{tip_over_length_angle_rad, SpanwiseShape};
-use crate::numerics::dopri5::{ModalState, Tolerances};
+use crate::numerics::dopri5::{Integrator, ModalState, Stats, Tolerances};
 use crate::numerics::math;
 use crate::numerics::periodic::{
     cycle_measures, drive_period_s, integrate_to_steady_state, sampled_period, tolerances,
@@ -242,23 +242,47 @@ impl StructuralModel {
     /// The periodic steady state of Eq. (11) at voltage V that the motion from `start` (at
     /// forcing phase zero) settles on: Newton shooting from `start` where it reaches a stable
     /// orbit nearby (`shooting::warm_start_orbit`, to the steady-state tolerance; its period
-    /// sampled like a time-integrated one), else time integration from `start`
-    /// ([`Self::integrate_from`]). A start far from every orbit, rest in particular, is
-    /// integrated in time, so a step of a sweep from rest is a single run's.
+    /// sampled like a time-integrated one). Where it does not, the motion is integrated in
+    /// time, and the shooting tried again from where it has got to after 2, 6, 14, … cycles
+    /// ([`SETTLE_CHUNKS`] chunks, each twice the last), so that a step that moved a little too
+    /// far, or a jump to another branch, costs a few cycles rather than the whole transient;
+    /// after the last chunk, [`Self::integrate_from`] from there. Rest is integrated in time
+    /// from the start, so a step of a sweep from rest is a single run's.
     pub fn settle_from(&self, voltage_v: f64, start: ModalState) -> Result<SteadyState> {
+        if start == ModalState::default() {
+            return self.integrate_from(voltage_v, start);
+        }
         let tol = self.steady_tolerances(voltage_v)?;
         let reduced = self.reduced(voltage_v);
         let steady_tolerance = self.integration.steady_tolerance;
-        let Some(orbit) = warm_start_orbit(&reduced, start, steady_tolerance, tol)? else {
-            return self.integrate_from(voltage_v, start);
+        let period = drive_period_s(self.drive_rad_s)?;
+        let (mut y, mut integrated, mut chunk) = (start, 0, 2);
+        let mut stats = Stats::default();
+        let mut orbit = warm_start_orbit(&reduced, y, steady_tolerance, tol)?;
+        for _ in 0..SETTLE_CHUNKS {
+            if orbit.is_some() {
+                break;
+            }
+            let mut integrator = Integrator::new(tol, period / 50.0, self.drive_rad_s, &y);
+            integrator.advance(&reduced, 0.0, &mut y, chunk as f64 * period)?;
+            stats += integrator.stats;
+            integrated += chunk;
+            chunk *= 2;
+            orbit = warm_start_orbit(&reduced, y, steady_tolerance, tol)?;
+        }
+        let Some(orbit) = orbit else {
+            let mut steady = self.integrate_from(voltage_v, y)?;
+            steady.cycles += integrated;
+            steady.stats += stats;
+            return Ok(steady);
         };
         let samples = self.integration.samples_per_cycle;
-        let (last_cycle, mut stats) = sampled_period(&reduced, orbit.start, samples, tol)?;
+        let (last_cycle, period_stats) = sampled_period(&reduced, orbit.start, samples, tol)?;
+        stats += period_stats;
         stats += orbit.stats;
-        let (half_ptp, first, mean) =
-            cycle_measures(&last_cycle, drive_period_s(self.drive_rad_s)?);
+        let (half_ptp, first, mean) = cycle_measures(&last_cycle, period);
         Ok(SteadyState {
-            cycles: orbit.periods + 1,
+            cycles: integrated + orbit.periods + 1,
             drift: orbit.correction,
             last_cycle,
             half_peak_to_peak_m: half_ptp,
@@ -316,6 +340,10 @@ impl StructuralModel {
         }
     }
 }
+
+/// Chunks of time integration between the shooting attempts of
+/// [`StructuralModel::settle_from`] (2, 4, 8, 16 and 32 cycles: 62 in all).
+pub const SETTLE_CHUNKS: usize = 5;
 
 impl SpanwiseShape for ModeShape {
     fn deflection(&self, s_m: f64) -> f64 {

@@ -297,11 +297,7 @@ pub fn sweep_folds(
             settings,
         )
         .ok()?;
-        let mut of_kind = folds
-            .iter()
-            .filter(|f| f.turn == turn)
-            .map(|f| f.orbit.drive_hz);
-        of_kind.next()
+        folds.iter().find(|f| f.0 == turn).map(|f| f.1)
     };
     let (mut upper, mut lower): (Option<f64>, Option<f64>) = (None, None);
     for (first, last) in hysteresis_regions(up, down, gap) {

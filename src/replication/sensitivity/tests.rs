@@ -52,10 +52,12 @@ fn a_model_form_study_is_named_after_its_form() {
     };
     let study = sensitivity(&inputs, "consistent", &s, &|_, _| {}).unwrap();
     assert_eq!(study.name(), "consistent_exact8");
-    assert_ne!(study.digest, study::digest(&inputs, "consistent", &settings(2)));
+    assert_ne!(
+        study.digest,
+        study::digest(&inputs, "consistent", &settings(2))
+    );
     let case = crate::inputs::case::validate_case(&inputs.file, &inputs.wing).unwrap();
-    let resolved =
-        crate::resolve::resolve_variant(&case, "consistent", &inputs.targets).unwrap();
+    let resolved = crate::resolve::resolve_variant(&case, "consistent", &inputs.targets).unwrap();
     let exact = form_answer(&resolved.model, form, &[90.0, 120.0])
         .unwrap()
         .unwrap();

@@ -15,6 +15,11 @@ pub const WARM_START_REACH: f64 = 0.1;
 /// 1e-7 from a correction of [`WARM_START_REACH`] in four).
 const WARM_START_ITERATIONS: usize = 8;
 
+/// Contraction of successive Newton corrections at or below which the iteration counts as
+/// quadratically convergent (the error estimate of [`warm_start_orbit`]); a slower one, near
+/// a fold where the Jacobian is nearly singular, is extrapolated geometrically.
+const QUADRATIC_CONTRACTION: f64 = 0.1;
+
 /// A stable orbit reached from a warm start.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct WarmOrbit {
@@ -166,14 +171,18 @@ pub fn warm_start_orbit<M: DriveFamily>(
         if !step.is_finite() || (iteration == 0 && step > WARM_START_REACH) {
             return Ok(None);
         }
-        // The remaining error of the new iterate, extrapolated geometrically from the last
-        // two corrections as the time integration's test does (an overestimate once the
-        // convergence is quadratic, so one confirming period fewer is integrated).
+        // The remaining error of the new iterate from the last two corrections: where they
+        // contract by at most QUADRATIC_CONTRACTION the iteration is in Newton's quadratic
+        // regime, e_{k+1} ≈ K e_k² with K ≈ Δ_k/Δ_{k−1}², so e_{k+1} ≈ Δ_k ρ², ρ = Δ_k/Δ_{k−1};
+        // otherwise extrapolated geometrically, Δ_k ρ/(1 − ρ), as the time integration's test
+        // does (which, in the quadratic regime, would integrate one confirming period more).
         let rate = step / previous_step;
-        let error = if iteration > 0 && rate < 1.0 {
-            step * rate / (1.0 - rate)
-        } else {
+        let error = if iteration == 0 || rate >= 1.0 || rate.is_nan() {
             f64::INFINITY
+        } else if rate <= QUADRATIC_CONTRACTION {
+            step * rate * rate
+        } else {
+            step * rate / (1.0 - rate)
         };
         previous_step = step;
         if step < tolerance || error < tolerance {
