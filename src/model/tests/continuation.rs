@@ -744,3 +744,35 @@ fn folds_from_the_sweeps_are_the_continuations() {
         }
     }
 }
+
+/// A start too far from its orbit for a warm start (here: twice the orbit's state) settles, by
+/// chunks of integration and the shooting retried, on the orbit that integrating from it all
+/// the way finds, to the steady-state tolerance; rest is the single run's, bit for bit.
+#[test]
+fn a_far_start_settles_where_integration_from_it_does() {
+    let model = paper_model().with_drive_hz(40.0);
+    let v = 40.0;
+    let orbit = model.integrate_from(v, ModalState::default()).unwrap();
+    let y = orbit.last_cycle[0].1;
+    let far = ModalState {
+        q: 2.0 * y.q,
+        q_dot: 2.0 * y.q_dot,
+    };
+    let settled = model.settle_from(v, far).unwrap();
+    let integrated = model.integrate_from(v, far).unwrap();
+    let rel = (settled.first_harmonic_m / integrated.first_harmonic_m - 1.0).abs();
+    assert!(
+        rel < 1e-6,
+        "settled {} against integrated {}",
+        settled.first_harmonic_m,
+        integrated.first_harmonic_m
+    );
+    assert!(
+        settled.cycles < integrated.cycles,
+        "{} cycles against {}",
+        settled.cycles,
+        integrated.cycles
+    );
+    let from_rest = model.settle_from(v, ModalState::default()).unwrap();
+    assert_eq!(from_rest, orbit);
+}
