@@ -138,19 +138,33 @@ pub struct RunningIntegral {
 impl RunningIntegral {
     /// The running integral of `g` on [a, b] from n ≥ 2 values of g.
     pub fn new(a: f64, b: f64, n: usize, g: impl Fn(f64) -> f64) -> Self {
+        let values: Vec<f64> = Self::nodes(a, b, n).into_iter().map(g).collect();
+        Self::from_values(a, b, &values)
+    }
+
+    /// The n ≥ 2 Chebyshev points of the first kind on [a, b] at which [`Self::from_values`]
+    /// takes g, in the order it takes them.
+    pub fn nodes(a: f64, b: f64, n: usize) -> Vec<f64> {
         let n = n.max(2);
         let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
-        let angles: Vec<f64> = (0..n)
-            .map(|j| std::f64::consts::PI * (j as f64 + 0.5) / n as f64)
+        (0..n)
+            .map(|j| {
+                let angle = std::f64::consts::PI * (j as f64 + 0.5) / n as f64;
+                mid + half * crate::numerics::math::cos(angle)
+            })
+            .collect()
+    }
+
+    /// The running integral on [a, b] of the g whose values at [`Self::nodes`] are `values`.
+    pub fn from_values(a: f64, b: f64, values: &[f64]) -> Self {
+        let n = values.len();
+        let half = 0.5 * (b - a);
+        let nodes: Vec<f64> = (0..n)
+            .map(|j| crate::numerics::math::cos(std::f64::consts::PI * (j as f64 + 0.5) / n as f64))
             .collect();
-        let nodes: Vec<f64> = angles
-            .iter()
-            .map(|&t| crate::numerics::math::cos(t))
-            .collect();
-        let values: Vec<f64> = nodes.iter().map(|&t| g(mid + half * t)).collect();
         // c_k = (2/n) Σ_j g(t_j) T_k(t_j), T_k(t_j) by the three-term recurrence.
         let mut c = vec![0.0; n + 2];
-        for (&t, &v) in nodes.iter().zip(&values) {
+        for (&t, &v) in nodes.iter().zip(values) {
             let (mut previous, mut current) = (1.0, t);
             c[0] += v;
             c[1] += v * t;

@@ -71,7 +71,7 @@ struct ShorteningIntegral<'a> {
 /// Chebyshev points per segment of the shortening integral: φ' is a sum of circular and
 /// hyperbolic functions of βs with βl below 2 on the first mode, whose interpolant converges
 /// to rounding well before 32 points.
-const SHORTENING_POINTS: usize = 32;
+pub(crate) const SHORTENING_POINTS: usize = 32;
 
 impl<'a> ShorteningIntegral<'a> {
     fn new(mode: &ModeShape, sections: &'a SectionModel) -> Self {
