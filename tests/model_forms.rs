@@ -165,3 +165,36 @@ fn a_bad_model_form_is_exit_2_naming_the_flag() {
         );
     }
 }
+
+/// Every command that takes a model form spells the single mode `single`: the map's JSON with
+/// `--model single` is its JSON with `cubic` (the older spelling); `sensitivity` refuses a bad
+/// form with exit 2 naming `--model`, before any row is evaluated.
+#[test]
+fn single_is_the_single_mode_everywhere() {
+    let scratch = common::Scratch::new("forms-single");
+    let run = |model: &str| {
+        let out = scratch.path().join(model);
+        let o = common::piezowing(&[
+            "map",
+            "--json",
+            "--frequencies",
+            "3",
+            "--voltages",
+            "2",
+            "--model",
+            model,
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(o.status.code(), Some(0), "{}", common::stderr(&o));
+        std::fs::read(out.join("map.csv")).unwrap()
+    };
+    assert_eq!(run("single"), run("cubic"));
+    let o = common::piezowing(&["sensitivity", "--model", "modes:1", "--base-samples", "2"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        common::stderr(&o).contains("--model"),
+        "{}",
+        common::stderr(&o)
+    );
+}

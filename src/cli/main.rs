@@ -207,9 +207,10 @@ pub enum Command {
         /// --variant.
         #[arg(long)]
         aero_variant: Option<String>,
-        /// Model form: cubic (the single mode, Eq. 11), exact or exact:LINKS (beside it the
-        /// geometrically exact wing; cells where the two differ by more than 3% are marked).
-        #[arg(long, default_value = "cubic")]
+        /// Model form: single (or cubic: the cubic single mode, Eq. 11), exact or exact:LINKS
+        /// (beside it the geometrically exact wing; cells where the two differ by more than 3%
+        /// are marked).
+        #[arg(long, default_value = "single")]
         model: String,
         /// Output folder (default: the project root found above the working directory).
         #[arg(long, value_name = "DIR")]

@@ -23,10 +23,10 @@ pub struct Grid {
     pub stem: String,
 }
 
-/// `cubic`, `exact` or `exact:LINKS`.
+/// `single` (or `cubic`, the same), `exact` or `exact:LINKS`.
 fn model(spelling: &str) -> Result<MapModel> {
     match spelling.split_once(':') {
-        None if spelling == "cubic" => Ok(MapModel::Cubic),
+        None if spelling == "single" || spelling == "cubic" => Ok(MapModel::Cubic),
         None if spelling == "exact" => Ok(MapModel::Exact {
             links: piezowing_replication::model::structure::exact::ExactSettings::default().links,
         }),
@@ -43,7 +43,7 @@ fn model(spelling: &str) -> Result<MapModel> {
         _ => Err(Error::invalid(
             "--model",
             spelling,
-            "must be cubic, exact or exact:LINKS",
+            "must be single (or cubic), exact or exact:LINKS",
         )),
     }
 }

@@ -145,7 +145,11 @@ pub fn prepare<'a>(
         design,
         settings: *settings,
         evaluator: Evaluator {
-            file: inputs.file.clone(),
+            // The samples' messages name the file, not where it lies: a committed study reads
+            // the same wherever it was made.
+            file: std::path::Path::new(&inputs.file)
+                .file_name()
+                .map_or_else(|| inputs.file.clone(), |n| n.to_string_lossy().into_owned()),
             base,
             keys: chosen.iter().map(|i| i.key.clone()).collect(),
             variant: variant.to_string(),
