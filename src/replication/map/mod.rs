@@ -8,8 +8,9 @@
 //! Each cell carries the up sweep's values and, where the down sweep's differ, those too: the
 //! tip amplitude, both flapping-angle readings, DeLaurier's lift and thrust and the payload of
 //! a pair at one flight point, and the verdict of the same checks a single `structure` and
-//! `aero` run gives there. Each row carries the jump lines: the folds of the continuation of
-//! Eq. (11) over the same range (`structure::continuation`) and the jumps the sweeps see.
+//! `aero` run gives there. Each row carries the jump lines: the folds of Eq. (11) (located by
+//! the continuation's fold solve from the sweeps' jumps, else by the continuation over the
+//! row's range: [`FoldLine`]) and the jumps the sweeps see.
 //! Optionally the geometrically exact wing is computed on the same cells and a cell where it
 //! and the cubic single mode differ by more than [`EXACT_DIFFERENCE_LIMIT`] is marked.
 //!

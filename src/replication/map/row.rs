@@ -1,5 +1,5 @@
 //! One voltage row of a map: the stepped-sine sweeps up and down of Eq. (11) over the
-//! frequency grid (`structure::sweep::sweep_up_down`), the continuation's folds, each cell's
+//! frequency grid (`structure::sweep::sweep_up_down`), the folds (`super::FoldLine`), each cell's
 //! flapping angles, aerodynamics and validity, and optionally the exact wing on the same
 //! cells.
 
