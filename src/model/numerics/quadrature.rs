@@ -145,13 +145,17 @@ impl RunningIntegral {
     /// The n ≥ 2 Chebyshev points of the first kind on [a, b] at which [`Self::from_values`]
     /// takes g, in the order it takes them.
     pub fn nodes(a: f64, b: f64, n: usize) -> Vec<f64> {
-        let n = n.max(2);
         let (mid, half) = (0.5 * (a + b), 0.5 * (b - a));
+        Self::unit_nodes(n.max(2))
+            .into_iter()
+            .map(|t| mid + half * t)
+            .collect()
+    }
+
+    /// cos(π(j + ½)/n), j = 0, …, n − 1: the Chebyshev points on [−1, 1].
+    fn unit_nodes(n: usize) -> Vec<f64> {
         (0..n)
-            .map(|j| {
-                let angle = std::f64::consts::PI * (j as f64 + 0.5) / n as f64;
-                mid + half * crate::numerics::math::cos(angle)
-            })
+            .map(|j| crate::numerics::math::cos(std::f64::consts::PI * (j as f64 + 0.5) / n as f64))
             .collect()
     }
 
@@ -159,9 +163,7 @@ impl RunningIntegral {
     pub fn from_values(a: f64, b: f64, values: &[f64]) -> Self {
         let n = values.len();
         let half = 0.5 * (b - a);
-        let nodes: Vec<f64> = (0..n)
-            .map(|j| crate::numerics::math::cos(std::f64::consts::PI * (j as f64 + 0.5) / n as f64))
-            .collect();
+        let nodes = Self::unit_nodes(n);
         // c_k = (2/n) Σ_j g(t_j) T_k(t_j), T_k(t_j) by the three-term recurrence.
         let mut c = vec![0.0; n + 2];
         for (&t, &v) in nodes.iter().zip(values) {

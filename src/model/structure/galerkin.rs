@@ -56,55 +56,63 @@ fn rule(sections: &SectionModel) -> Vec<(f64, f64)> {
     out
 }
 
-/// ∫₀ˢ φ'² ds' (1/m), the shortening integral of Eq. (3), for any s: over each segment the
-/// running integral of its Chebyshev interpolant ([`RunningIntegral`], [`SHORTENING_POINTS`]
-/// values of φ'² per segment, converged to rounding: `the_shortening_integral_is_converged`),
-/// the whole segments below s added.
-struct ShorteningIntegral<'a> {
-    sections: &'a SectionModel,
-    /// Per segment, the running integral over it.
-    running: Vec<RunningIntegral>,
-    /// The integral over each whole segment.
-    whole: Vec<f64>,
+/// Iⱼₖ(s) = ∫₀ˢ φⱼ'φₖ' ds' (1/m) for every pair of N functions at any s, the shortening
+/// integrals of Eq. (3) (for one mode, ∫₀ˢ φ'²): over each segment the running integral of
+/// the product's Chebyshev interpolant ([`RunningIntegral`], [`SHORTENING_POINTS`] values per
+/// segment, converged to rounding: `the_shortening_integral_is_converged`), the whole
+/// segments below s added. The single mode and the N-mode assembly share it, so one mode
+/// gives the single-mode numbers bit for bit.
+pub(crate) struct ShorteningIntegrals {
+    /// Per segment: its start and end (m), the N × N running integrals and their values over
+    /// the whole segment.
+    segments: Vec<(f64, f64, Vec<RunningIntegral>, Vec<f64>)>,
+    n: usize,
 }
 
 /// Chebyshev points per segment of the shortening integral: φ' is a sum of circular and
 /// hyperbolic functions of βs with βl below 2 on the first mode, whose interpolant converges
 /// to rounding well before 32 points.
-pub(crate) const SHORTENING_POINTS: usize = 32;
+const SHORTENING_POINTS: usize = 32;
 
-impl<'a> ShorteningIntegral<'a> {
-    fn new(mode: &ModeShape, sections: &'a SectionModel) -> Self {
-        let running: Vec<RunningIntegral> = sections
+impl ShorteningIntegrals {
+    /// The integrals of the n functions whose slope φⱼ'(s) (1/m) is `slope(j, s)`.
+    pub(crate) fn new(
+        sections: &SectionModel,
+        n: usize,
+        slope: impl Fn(usize, f64) -> f64,
+    ) -> Self {
+        let segments = sections
             .segments
             .iter()
             .map(|g| {
-                RunningIntegral::new(g.start_m, g.end_m, SHORTENING_POINTS, |x| {
-                    mode.slope(x).powi(2)
-                })
+                let nodes = RunningIntegral::nodes(g.start_m, g.end_m, SHORTENING_POINTS);
+                let slopes: Vec<Vec<f64>> = (0..n)
+                    .map(|j| nodes.iter().map(|&x| slope(j, x)).collect())
+                    .collect();
+                let running: Vec<RunningIntegral> = (0..n * n)
+                    .map(|jk| {
+                        let (a, b) = (&slopes[jk / n], &slopes[jk % n]);
+                        let values: Vec<f64> = a.iter().zip(b).map(|(x, y)| x * y).collect();
+                        RunningIntegral::from_values(g.start_m, g.end_m, &values)
+                    })
+                    .collect();
+                let whole = running.iter().map(|r| r.at(g.end_m)).collect();
+                (g.start_m, g.end_m, running, whole)
             })
             .collect();
-        let whole = sections
-            .segments
-            .iter()
-            .zip(&running)
-            .map(|(g, r)| r.at(g.end_m))
-            .collect();
-        Self {
-            sections,
-            running,
-            whole,
-        }
+        Self { segments, n }
     }
 
-    fn at(&self, s: f64) -> f64 {
-        let mut total = 0.0;
-        let segments = self.sections.segments.iter().zip(&self.whole);
-        for ((g, whole), running) in segments.zip(&self.running) {
-            if g.start_m >= s {
+    /// Iⱼₖ(s), row-major N × N.
+    pub(crate) fn at(&self, s: f64) -> Vec<f64> {
+        let mut total = vec![0.0; self.n * self.n];
+        for (start, end, running, whole) in &self.segments {
+            if *start >= s {
                 break;
             }
-            total += if g.end_m <= s { *whole } else { running.at(s) };
+            for (t, (r, w)) in total.iter_mut().zip(running.iter().zip(whole)) {
+                *t += if *end <= s { *w } else { r.at(s) };
+            }
         }
         total
     }
@@ -120,7 +128,7 @@ pub fn galerkin_coefficients(
     piezo_quadratic: PiezoQuadratic,
 ) -> GalerkinCoefficients {
     let nodes = rule(sections);
-    let shortening = ShorteningIntegral::new(mode, sections);
+    let shortening = ShorteningIntegrals::new(sections, 1, |_, x| mode.slope(x));
     let (mut mass, mut stiffness, mut cubic, mut inertia) = (0.0, 0.0, 0.0, 0.0);
     for &(s, w) in &nodes {
         let v = mode.at(s);
@@ -132,7 +140,7 @@ pub fn galerkin_coefficients(
         cubic += w * 2.0 * ei * (v.phi_s * v.phi_ss).powi(2);
         // ½∫m u̇², u = −½ q² ∫₀ˢφ'² → ∫m (∫₀ˢφ'²)² (q²q̈ + qq̇²).
         if inertia_nonlinearity {
-            inertia += w * m * shortening.at(s).powi(2);
+            inertia += w * m * shortening.at(s)[0].powi(2);
         }
     }
     let slope1 = mode.slope(sections.patch_start_m);
@@ -167,7 +175,7 @@ mod tests {
     fn the_shortening_integral_is_converged() {
         let model = consistent_model();
         let (sections, mode) = (&model.sections, &model.mode);
-        let running = ShorteningIntegral::new(mode, sections);
+        let running = ShorteningIntegrals::new(sections, 1, |_, x| mode.slope(x));
         let gauss = |a: f64, b: f64| {
             Quadrature::composite(a, b, 2, 12).integrate(|x| mode.slope(x).powi(2))
         };
@@ -179,7 +187,7 @@ mod tests {
                     reference += gauss(g.start_m, g.end_m.min(s));
                 }
             }
-            let got = running.at(s);
+            let got = running.at(s)[0];
             assert!(
                 (got - reference).abs() < 1e-14 * total,
                 "{s}: {got} against {reference}"

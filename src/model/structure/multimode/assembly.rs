@@ -1,8 +1,8 @@
 //! The assembly of the N-mode equations of [`super`]: the mass, stiffness, cubic, inertia and
 //! piezo coefficients by quadrature over the piecewise-uniform beam.
 
-use crate::numerics::quadrature::{Quadrature, RunningIntegral};
-use crate::structure::galerkin::{GalerkinCoefficients, SHORTENING_POINTS};
+use crate::numerics::quadrature::Quadrature;
+use crate::structure::galerkin::{GalerkinCoefficients, ShorteningIntegrals};
 use crate::structure::multimode::basis::BasisFunction;
 use crate::structure::options::PiezoQuadratic;
 use crate::structure::section::SectionModel;
@@ -110,58 +110,6 @@ fn shortening_integrals(
     total
 }
 
-/// Iⱼₖ(s) = ∫₀ˢ φⱼ'φₖ' ds (1/m) for every pair at any s, as the single-mode reduction's
-/// shortening integral is computed (`galerkin::ShorteningIntegral`: per segment the Chebyshev
-/// running integral of 32 values of the product, the whole segments below s added), so that
-/// for one mode the numbers are the same bit for bit.
-struct RunningShortening {
-    /// Per segment: (start, end, the N × N running integrals, their whole-segment values).
-    segments: Vec<(f64, f64, Vec<RunningIntegral>, Vec<f64>)>,
-    n: usize,
-}
-
-impl RunningShortening {
-    fn new(modes: &[BasisFunction], sections: &SectionModel) -> Self {
-        let n = modes.len();
-        let segments = sections
-            .segments
-            .iter()
-            .map(|g| {
-                let nodes = RunningIntegral::nodes(g.start_m, g.end_m, SHORTENING_POINTS);
-                let slopes: Vec<Vec<f64>> = modes
-                    .iter()
-                    .map(|m| nodes.iter().map(|&x| m.slope(x)).collect())
-                    .collect();
-                let running: Vec<RunningIntegral> = (0..n * n)
-                    .map(|jk| {
-                        let (j, k) = (jk / n, jk % n);
-                        let values: Vec<f64> = (0..nodes.len())
-                            .map(|i| slopes[j][i] * slopes[k][i])
-                            .collect();
-                        RunningIntegral::from_values(g.start_m, g.end_m, &values)
-                    })
-                    .collect();
-                let whole = running.iter().map(|r| r.at(g.end_m)).collect();
-                (g.start_m, g.end_m, running, whole)
-            })
-            .collect();
-        Self { segments, n }
-    }
-
-    fn at(&self, s: f64) -> Vec<f64> {
-        let mut total = vec![0.0; self.n * self.n];
-        for (start, end, running, whole) in &self.segments {
-            if *start >= s {
-                break;
-            }
-            for (t, (r, w)) in total.iter_mut().zip(running.iter().zip(whole)) {
-                *t += if *end <= s { *w } else { r.at(s) };
-            }
-        }
-        total
-    }
-}
-
 // ANCHOR: multimode_coefficients
 /// The N-mode coefficients of the equations in the module documentation, by quadrature over
 /// the piecewise-uniform beam, for the given companion functions (exact modes or a
@@ -180,7 +128,8 @@ pub fn multimode_coefficients<F: Clone + Into<BasisFunction>>(
     let mut stiffness = vec![0.0; n2];
     let mut cubic = vec![0.0; n4];
     let mut inertia = vec![0.0; n4];
-    let running = inertia_nonlinearity.then(|| RunningShortening::new(modes, sections));
+    let running = inertia_nonlinearity
+        .then(|| ShorteningIntegrals::new(sections, n, |j, x| modes[j].slope(x)));
     for (s, w) in beam_rule(sections) {
         let v: Vec<_> = modes.iter().map(|m| m.at(s)).collect();
         let m = sections.mass_per_length(s);
