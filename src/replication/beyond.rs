@@ -343,18 +343,9 @@ pub fn folds(response: &FrequencyResponse) -> (Option<f64>, Option<f64>) {
 pub fn fold_frequencies(
     folds: &[piezowing_model::structure::continuation::Fold],
 ) -> (Option<f64>, Option<f64>) {
-    use piezowing_model::structure::continuation::FoldTurn;
-    let upper = folds
-        .iter()
-        .filter(|f| f.turn == FoldTurn::RisingToFalling)
-        .map(|f| f.orbit.drive_hz)
-        .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f))));
-    let lower = folds
-        .iter()
-        .filter(|f| f.turn == FoldTurn::FallingToRising)
-        .map(|f| f.orbit.drive_hz)
-        .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.min(f))));
-    (upper, lower)
+    piezowing_model::structure::continuation::upper_and_lower_folds(
+        folds.iter().map(|f| (f.turn, f.orbit.drive_hz)),
+    )
 }
 
 /// The jump frequencies of a slow sweep: (up, down) (Hz), the midpoint of the step across

@@ -310,17 +310,27 @@ pub fn folds_from_orbit(
         .turning_points
         .iter()
         .map(|&i| {
-            let (fold, _) = fold_between(
-                &traced.reduced,
-                &traced.scale,
-                &points[i],
-                &points[i + 1],
-                settings,
-                traced.tol,
-            )?;
+            let (fold, _) = traced.fold_after(i, settings)?;
             Ok((turn_after(&points[i]), fold.drive_rad_s / (2.0 * PI)))
         })
         .collect()
+}
+
+/// The upper and lower fold frequencies (Hz) of folds given as (turn, frequency): the highest
+/// where a branch turns back in frequency (`RisingToFalling`, where an up sweep jumps) and the
+/// lowest where it turns forward (`FallingToRising`, where a down sweep jumps); absent where
+/// there is none of that kind.
+pub fn upper_and_lower_folds(
+    folds: impl IntoIterator<Item = (FoldTurn, f64)>,
+) -> (Option<f64>, Option<f64>) {
+    let (mut upper, mut lower): (Option<f64>, Option<f64>) = (None, None);
+    for (turn, f) in folds {
+        match turn {
+            FoldTurn::RisingToFalling => upper = Some(upper.map_or(f, |u| u.max(f))),
+            FoldTurn::FallingToRising => lower = Some(lower.map_or(f, |l| l.min(f))),
+        }
+    }
+    (upper, lower)
 }
 
 /// The kind of the fold after a point of the curve, from the direction of its tangent.
@@ -404,6 +414,23 @@ fn trace_orbits_from(
 }
 
 impl TracedOrbits {
+    /// The fold between curve points i and i + 1 ([`fold_between`]).
+    fn fold_after(
+        &self,
+        i: usize,
+        settings: &ContinuationSettings,
+    ) -> Result<(crate::numerics::shooting::FoldPoint, usize)> {
+        let points = &self.curve.points;
+        fold_between(
+            &self.reduced,
+            &self.scale,
+            &points[i],
+            &points[i + 1],
+            settings,
+            self.tol,
+        )
+    }
+
     /// The orbit measured at a point of the curve.
     fn orbit_at(&self, p: &CurvePoint) -> Result<OrbitPoint> {
         let (y0, drive) = self.scale.from_scaled(p.u);
@@ -421,14 +448,7 @@ impl TracedOrbits {
         let mut folds = Vec::with_capacity(self.curve.turning_points.len());
         let mut integrations = 0;
         for &i in &self.curve.turning_points {
-            let (fold, used) = fold_between(
-                &self.reduced,
-                &self.scale,
-                &points[i],
-                &points[i + 1],
-                settings,
-                self.tol,
-            )?;
+            let (fold, used) = self.fold_after(i, settings)?;
             integrations += used;
             let orbit = sampled_orbit(
                 &self.reduced,

@@ -299,18 +299,18 @@ pub fn sweep_folds(
         .ok()?;
         folds.iter().find(|f| f.0 == turn).map(|f| f.1)
     };
-    let (mut upper, mut lower): (Option<f64>, Option<f64>) = (None, None);
+    let mut found = vec![];
     for (first, last) in hysteresis_regions(up, down, gap) {
         if last + 1 < n {
-            let f = fold_at(&up[last], &up[last + 1], FoldTurn::RisingToFalling)?;
-            upper = Some(upper.map_or(f, |u| u.max(f)));
+            let turn = FoldTurn::RisingToFalling;
+            found.push((turn, fold_at(&up[last], &up[last + 1], turn)?));
         }
         if first > 0 {
-            let f = fold_at(&down[first], &down[first - 1], FoldTurn::FallingToRising)?;
-            lower = Some(lower.map_or(f, |l| l.min(f)));
+            let turn = FoldTurn::FallingToRising;
+            found.push((turn, fold_at(&down[first], &down[first - 1], turn)?));
         }
     }
-    Some((upper, lower))
+    Some(continuation::upper_and_lower_folds(found))
 }
 
 /// The window of [`sweep_folds`], in grid steps: the fold lies within the step of the jump,

@@ -716,21 +716,8 @@ fn folds_from_the_sweeps_are_the_continuations() {
         let from_sweeps = sweep_folds(&model, v, &up, &down, gap, &settings)
             .unwrap_or_else(|| panic!("no folds from the sweeps at {v} V"));
         let folds = folds_of_frequency_response(&model, v, &settings).unwrap();
-        let (upper, lower) = (
-            folds
-                .iter()
-                .filter(|f| {
-                    f.turn == piezowing_model::structure::continuation::FoldTurn::RisingToFalling
-                })
-                .map(|f| f.orbit.drive_hz)
-                .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.max(f)))),
-            folds
-                .iter()
-                .filter(|f| {
-                    f.turn == piezowing_model::structure::continuation::FoldTurn::FallingToRising
-                })
-                .map(|f| f.orbit.drive_hz)
-                .fold(None, |m: Option<f64>, f| Some(m.map_or(f, |m| m.min(f)))),
+        let (upper, lower) = piezowing_model::structure::continuation::upper_and_lower_folds(
+            folds.iter().map(|f| (f.turn, f.orbit.drive_hz)),
         );
         for (name, a, b) in [
             ("upper", from_sweeps.0, upper),
