@@ -9,8 +9,8 @@ use crate::motion::{tip_over_length_angle_rad, SpanwiseShape};
 use crate::numerics::dopri5::{Integrator, ModalState, Stats, Tolerances};
 use crate::numerics::math;
 use crate::numerics::periodic::{
-    cycle_measures, drive_period_s, integrate_to_steady_state, sampled_period, tolerances,
-    IntegrationSettings, SteadyState,
+    cycle_measures, drive_period_s, integrate_to_steady_state, tolerances, IntegrationSettings,
+    SteadyState,
 };
 use crate::numerics::quadrature::Quadrature;
 use crate::numerics::shooting::warm_start_orbit;
@@ -240,25 +240,45 @@ impl StructuralModel {
 
     // ANCHOR: settle_from
     /// The periodic steady state of Eq. (11) at voltage V that the motion from `start` (at
-    /// forcing phase zero) settles on: Newton shooting from `start` where it reaches a stable
-    /// orbit nearby (`shooting::warm_start_orbit`, to the steady-state tolerance; its period
-    /// sampled like a time-integrated one). Where it does not, the motion is integrated in
-    /// time, and the shooting tried again from where it has got to after 2, 6, 14, … cycles
-    /// ([`SETTLE_CHUNKS`] chunks, each twice the last), so that a step that moved a little too
-    /// far, or a jump to another branch, costs a few cycles rather than the whole transient;
-    /// after the last chunk, [`Self::integrate_from`] from there. Rest is integrated in time
-    /// from the start, so a step of a sweep from rest is a single run's.
+    /// forcing phase zero) settles on: [`Self::settle_near`] with `start` as its own guess.
     pub fn settle_from(&self, voltage_v: f64, start: ModalState) -> Result<SteadyState> {
+        self.settle_near(voltage_v, start, start)
+    }
+
+    /// The periodic steady state of Eq. (11) at voltage V that the motion from `start` settles
+    /// on, `guess` a prediction of its orbit's state at phase zero (a sweep's extrapolation
+    /// from its last two steps): Newton shooting from `guess`, then from `start`, where it
+    /// reaches a stable orbit within reach of `start` (`shooting::warm_start_orbit`, to the
+    /// steady-state tolerance, checked by the orbit's own sampled period). Where it does not,
+    /// the motion from `start` is integrated in time, and the shooting tried again from where
+    /// it has got to after 2, 6, 14, … cycles ([`SETTLE_CHUNKS`] chunks, each twice the last),
+    /// so that a step that moved a little too far, or a jump to another branch, costs a few
+    /// cycles rather than the whole transient; after the last chunk, [`Self::integrate_from`]
+    /// from there. Rest is integrated in time from the start, so a step of a sweep from rest
+    /// is a single run's.
+    pub fn settle_near(
+        &self,
+        voltage_v: f64,
+        start: ModalState,
+        guess: ModalState,
+    ) -> Result<SteadyState> {
         if start == ModalState::default() {
             return self.integrate_from(voltage_v, start);
         }
         let tol = self.steady_tolerances(voltage_v)?;
         let reduced = self.reduced(voltage_v);
         let steady_tolerance = self.integration.steady_tolerance;
+        let samples = self.integration.samples_per_cycle;
         let period = drive_period_s(self.drive_rad_s)?;
+        let warm = |from: ModalState, guess: ModalState| {
+            warm_start_orbit(&reduced, from, guess, samples, steady_tolerance, tol)
+        };
         let (mut y, mut integrated, mut chunk) = (start, 0, 2);
         let mut stats = Stats::default();
-        let mut orbit = warm_start_orbit(&reduced, y, steady_tolerance, tol)?;
+        let mut orbit = warm(y, guess)?;
+        if orbit.is_none() && guess != start {
+            orbit = warm(y, y)?;
+        }
         for _ in 0..SETTLE_CHUNKS {
             if orbit.is_some() {
                 break;
@@ -268,7 +288,7 @@ impl StructuralModel {
             stats += integrator.stats;
             integrated += chunk;
             chunk *= 2;
-            orbit = warm_start_orbit(&reduced, y, steady_tolerance, tol)?;
+            orbit = warm(y, y)?;
         }
         let Some(orbit) = orbit else {
             let mut steady = self.integrate_from(voltage_v, y)?;
@@ -276,15 +296,12 @@ impl StructuralModel {
             steady.stats += stats;
             return Ok(steady);
         };
-        let samples = self.integration.samples_per_cycle;
-        let (last_cycle, period_stats) = sampled_period(&reduced, orbit.start, samples, tol)?;
-        stats += period_stats;
         stats += orbit.stats;
-        let (half_ptp, first, mean) = cycle_measures(&last_cycle, period);
+        let (half_ptp, first, mean) = cycle_measures(&orbit.last_cycle, period);
         Ok(SteadyState {
-            cycles: integrated + orbit.periods + 1,
+            cycles: integrated + orbit.periods,
             drift: orbit.correction,
-            last_cycle,
+            last_cycle: orbit.last_cycle,
             half_peak_to_peak_m: half_ptp,
             first_harmonic_m: first,
             mean_m: mean,

@@ -128,9 +128,10 @@ fn check(voltage_v: f64, s: &SweepSettings) -> Result<()> {
 
 // ANCHOR: sweep_step
 /// Bring Eq. (11) at each frequency in turn to the periodic steady state it settles on
-/// ([`StructuralModel::settle_from`]), each from the state the previous step ended in
-/// (at a cycle boundary, forcing phase zero, so the voltage is continuous at the switch);
-/// `on_step` is told of each step as it is done.
+/// ([`StructuralModel::settle_near`]), each from the state the previous step ended in
+/// (at a cycle boundary, forcing phase zero, so the voltage is continuous at the switch),
+/// the shooting started from the line through the last two steps' orbits (where there are
+/// two); `on_step` is told of each step as it is done.
 fn sweep_through(
     model: &StructuralModel,
     voltage_v: f64,
@@ -139,12 +140,23 @@ fn sweep_through(
     on_step: &mut dyn FnMut(&SweepStep),
 ) -> Result<(Vec<SweepStep>, ModalState)> {
     let mut steps = Vec::new();
+    // The last PREDICTOR_POINTS steps' (frequency, orbit state), oldest first.
+    let mut history: Vec<(f64, ModalState)> = Vec::with_capacity(PREDICTOR_POINTS + 1);
     for f in frequencies_hz {
+        let guess = if history.is_empty() {
+            state
+        } else {
+            extrapolate(&history, f)
+        };
         let steady = model
             .with_drive_hz(f)
-            .settle_from(voltage_v, state)
+            .settle_near(voltage_v, state, guess)
             .map_err(|e| e.context(format!("sweep step at {f} Hz, {voltage_v} V")))?;
         state = steady.last_cycle[steady.last_cycle.len() - 1].1;
+        history.push((f, state));
+        if history.len() > PREDICTOR_POINTS {
+            history.remove(0);
+        }
         let step = SweepStep {
             drive_hz: f,
             first_harmonic_m: steady.first_harmonic_m,
@@ -157,6 +169,29 @@ fn sweep_through(
         steps.push(step);
     }
     Ok((steps, state))
+}
+
+/// Steps of a sweep through which its predictor of the next orbit is drawn.
+const PREDICTOR_POINTS: usize = 3;
+
+/// The state at frequency f of the polynomial through the (frequency, state) points (Lagrange;
+/// distinct frequencies), the first point's state where two frequencies coincide.
+fn extrapolate(points: &[(f64, ModalState)], f: f64) -> ModalState {
+    let mut y = ModalState::default();
+    for (i, &(fi, yi)) in points.iter().enumerate() {
+        let mut weight = 1.0;
+        for (j, &(fj, _)) in points.iter().enumerate() {
+            if i != j {
+                if fi == fj {
+                    return points[points.len() - 1].1;
+                }
+                weight *= (f - fj) / (fi - fj);
+            }
+        }
+        y.q += weight * yi.q;
+        y.q_dot += weight * yi.q_dot;
+    }
+    y
 }
 // ANCHOR_END: sweep_step
 
@@ -345,4 +380,34 @@ pub fn frequency_sweep(
         up_jumps,
         down_jumps,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The predictor is exact on a quadratic in frequency through three points, and on a line
+    /// through two; one point is a constant; coinciding frequencies give the last state.
+    #[test]
+    fn the_predictor_is_exact_on_polynomials_of_its_degree() {
+        let y = |f: f64| ModalState {
+            q: 1.0 + 2.0 * f - 0.5 * f * f,
+            q_dot: -3.0 + f * f,
+        };
+        let points: Vec<_> = [40.0, 40.1, 40.2].iter().map(|&f| (f, y(f))).collect();
+        let predicted = extrapolate(&points, 40.3);
+        assert!((predicted.q - y(40.3).q).abs() < 1e-9 * y(40.3).q.abs());
+        assert!((predicted.q_dot - y(40.3).q_dot).abs() < 1e-9 * y(40.3).q_dot.abs());
+        let line = |f: f64| ModalState {
+            q: 2.0 * f,
+            q_dot: 1.0 - f,
+        };
+        let two = [(1.0, line(1.0)), (2.0, line(2.0))];
+        assert_eq!(extrapolate(&two, 3.0), line(3.0));
+        assert_eq!(extrapolate(&two[..1], 3.0), line(1.0));
+        assert_eq!(
+            extrapolate(&[(1.0, line(1.0)), (1.0, line(2.0))], 3.0),
+            line(2.0)
+        );
+    }
 }

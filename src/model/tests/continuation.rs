@@ -596,7 +596,8 @@ fn a_warm_start_reaches_the_orbit_time_integration_finds() {
     let reduced = model.reduced(v);
     let tol = tolerances(&model.integration, model.static_deflection_m(v));
     let tolerance = model.integration.steady_tolerance;
-    let warm = warm_start_orbit(&reduced, near, tolerance, tol)
+    let samples = model.integration.samples_per_cycle;
+    let warm = warm_start_orbit(&reduced, near, near, samples, tolerance, tol)
         .unwrap()
         .unwrap();
     let relative = ((warm.start.q - orbit.q).powi(2)
@@ -612,7 +613,8 @@ fn a_warm_start_reaches_the_orbit_time_integration_finds() {
         settled.first_harmonic_m,
         from_rest.first_harmonic_m
     );
-    let rest = warm_start_orbit(&reduced, ModalState::default(), tolerance, tol).unwrap();
+    let rest = ModalState::default();
+    let rest = warm_start_orbit(&reduced, rest, rest, samples, tolerance, tol).unwrap();
     assert_eq!(rest, None);
     assert_eq!(
         model.settle_from(v, ModalState::default()).unwrap(),
@@ -762,4 +764,51 @@ fn a_far_start_settles_where_integration_from_it_does() {
     );
     let from_rest = model.settle_from(v, ModalState::default()).unwrap();
     assert_eq!(from_rest, orbit);
+}
+
+/// A sweep step's guess only says where to start the shooting: a guess on the other stable
+/// branch of the jump region (the up sweep's orbit, the start on the down sweep's) leaves the
+/// step on the orbit its start settles on, the one `settle_from` finds; a guess a little off
+/// the start's own orbit finds that orbit to the steady-state tolerance.
+#[test]
+fn a_guess_on_the_other_branch_does_not_switch_branches() {
+    let model = paper_model();
+    let v = 90.0;
+    let sweep = frequency_sweep(
+        &model,
+        v,
+        &SweepSettings {
+            start_hz: 38.0,
+            end_hz: 56.0,
+            ..SweepSettings::default()
+        },
+    )
+    .unwrap();
+    let (i, up) = sweep
+        .up
+        .iter()
+        .enumerate()
+        .find(|(i, up)| {
+            let down = &sweep.down[sweep.down.len() - 1 - i];
+            up.first_harmonic_m > 1.5 * down.first_harmonic_m
+        })
+        .expect("a frequency where the branches coexist");
+    let down = &sweep.down[sweep.down.len() - 1 - i];
+    assert_eq!(up.drive_hz, down.drive_hz);
+    let at = model.with_drive_hz(up.drive_hz);
+    let own = at.settle_from(v, down.start).unwrap();
+    let guessed = at.settle_near(v, down.start, up.start).unwrap();
+    assert_eq!(guessed.first_harmonic_m, own.first_harmonic_m);
+    let near = ModalState {
+        q: 1.01 * down.start.q,
+        q_dot: 0.99 * down.start.q_dot,
+    };
+    let nearby = at.settle_near(v, down.start, near).unwrap();
+    let rel = (nearby.first_harmonic_m / own.first_harmonic_m - 1.0).abs();
+    assert!(rel < 1e-6, "{rel}");
+    let upper = at.settle_near(v, up.start, down.start).unwrap();
+    assert_eq!(
+        upper.first_harmonic_m,
+        at.settle_from(v, up.start).unwrap().first_harmonic_m
+    );
 }

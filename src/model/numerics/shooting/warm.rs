@@ -1,8 +1,10 @@
 //! The stable periodic orbit that the motion from a nearby state settles on, by Newton
-//! shooting from that state (a warm start: the previous step of a stepped-sine sweep), with
-//! the variational monodromy instead of forcing cycles of transient.
+//! shooting from that state or from a prediction of the orbit (a warm start: the previous steps
+//! of a stepped-sine sweep), with the variational monodromy instead of forcing cycles of
+//! transient, and the sampled period of the answer as the check of its convergence.
 
 use super::*;
+use crate::numerics::periodic::sampled_period;
 
 /// Largest first Newton correction from a warm start, relative to the orbit it points to,
 /// for which the start is taken to lie in that orbit's basin. A step of a sweep that ends on
@@ -15,20 +17,25 @@ pub const WARM_START_REACH: f64 = 0.1;
 /// 1e-7 from a correction of [`WARM_START_REACH`] in four).
 const WARM_START_ITERATIONS: usize = 8;
 
-/// Contraction of successive Newton corrections at or below which the iteration counts as
-/// quadratically convergent (the error estimate of [`warm_start_orbit`]); a slower one, near
-/// a fold where the Jacobian is nearly singular, is extrapolated geometrically.
-const QUADRATIC_CONTRACTION: f64 = 0.1;
+/// Sampled periods of chord steps after one Newton step before another Newton step is taken.
+const CHORD_CHECKS: usize = 3;
+
+/// Contraction of successive chord corrections above which a Newton step (a fresh monodromy)
+/// is taken instead of another chord step.
+const CHORD_CONTRACTION: f64 = 0.5;
 
 /// A stable orbit reached from a warm start.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct WarmOrbit {
     /// The fixed point y0 = φ_T(y0) at forcing phase zero (m, m/s).
     pub start: ModalState,
-    /// The estimated remaining error, relative to the orbit's size.
+    /// The estimated remaining error of `start`, relative to the orbit's size: the chord
+    /// correction (M − I)⁻¹(φ_T(y0) − y0) that its own sampled period still asks for.
     pub correction: f64,
-    /// Periods integrated (one per iteration).
+    /// Periods integrated (the variational ones and the sampled ones).
     pub periods: usize,
+    /// The period from `start`, sampled like a time-integrated one ([`sampled_period`]).
+    pub last_cycle: Vec<(f64, ModalState)>,
     /// The integrations' counters, summed.
     pub stats: Stats,
 }
@@ -130,72 +137,141 @@ fn monodromy_period<M: DriveFamily>(
     })
 }
 
-/// Newton shooting (M − I) Δ = −(φ_T(y) − y) from `start`, M the variational monodromy
-/// (Seydel 2010, §7.1), with the norm |y| = √(q² + (q̇/Ω)²). Returns the orbit when the first
-/// correction is at most [`WARM_START_REACH`] of the new iterate, the last below `tolerance`,
-/// and the orbit is asymptotically stable (both Floquet multipliers inside the unit circle):
-/// the attractor the motion from `start` is heading for. `None` otherwise — a start too far
-/// away, no convergence, an unstable orbit, or an iterate where the integration diverges —
-/// so that the caller integrates in time instead.
+// ANCHOR: warm_start
+/// The stable periodic orbit that the motion from `from` (at forcing phase zero) heads for, by
+/// Newton shooting from `guess` ((M − I) Δ = −(φ_T(y) − y), M the variational monodromy;
+/// Seydel 2010, §7.1; norm |y| = √(q² + (q̇/Ω)²)) — `from` itself, or a prediction of the
+/// orbit from the steps before it. After each Newton step the period from the new iterate is
+/// integrated and sampled as a time-integrated one is; its residual, through the same M, is a
+/// chord correction: below `tolerance` (relative) the iterate and its sampled period are the
+/// answer, otherwise the chord step is taken and checked the same way, or, where the chord
+/// steps contract by less than [`CHORD_CONTRACTION`], another Newton step. The first Newton
+/// step must be at most [`WARM_START_REACH`] of the iterate, each one smaller than the last,
+/// and no iterate farther than twice that from `from`. The orbit is returned when it lies
+/// within [`WARM_START_REACH`] of `from` (taken to be in its basin)
+/// and is asymptotically stable (both Floquet multipliers inside the unit circle; from a
+/// monodromy computed at the answer itself where the one at hand, a Newton step away, leaves
+/// the largest multiplier closer to 1 than that step). `None` otherwise — too far, no
+/// convergence, an unstable orbit, or an iterate where the integration diverges — so that
+/// the caller integrates in time instead.
 pub fn warm_start_orbit<M: DriveFamily>(
     model: &M,
-    start: ModalState,
+    from: ModalState,
+    guess: ModalState,
+    samples: usize,
     tolerance: f64,
     tolerances: Tolerances,
 ) -> Result<Option<WarmOrbit>> {
     let w = model.drive_rad_s();
     let norm = |q: f64, v: f64| math::hypot(q, v / w);
-    let mut y = start;
+    // An iterate this far from `from` is not on its way to an orbit within reach of it (and
+    // the periods of a runaway iterate are long to integrate).
+    let within_reach = |y: ModalState| {
+        norm(y.q - from.q, y.q_dot - from.q_dot) <= 2.0 * WARM_START_REACH * norm(y.q, y.q_dot)
+    };
+    let mut y = guess;
+    let mut previous_newton_step = f64::INFINITY;
     let mut stats = Stats::default();
-    let mut previous_step = f64::INFINITY;
-    for iteration in 0..WARM_START_ITERATIONS {
-        let map = match monodromy_period(model, y, tolerances) {
-            Ok(map) => map,
-            Err(Error::Diverged { .. }) | Err(Error::StepSizeUnderflow { .. }) => return Ok(None),
-            Err(e) => return Err(e),
+    let mut periods = 0;
+    for _ in 0..WARM_START_ITERATIONS {
+        let Some(map) = diverging_is_none(monodromy_period(model, y, tolerances))? else {
+            return Ok(None);
         };
         stats += map.stats;
-        let r = map.residual();
-        let Ok(delta) = solve2(
-            &identity_minus(&map.monodromy),
-            [-r[0], -r[1]],
-            "warm-start Newton step",
-        ) else {
+        periods += 1;
+        let jacobian = identity_minus(&map.monodromy);
+        let Ok(delta) = solve2(&jacobian, neg(map.residual()), "warm-start Newton step") else {
             return Ok(None);
         };
         y = ModalState {
             q: y.q + delta[0],
             q_dot: y.q_dot + delta[1],
         };
-        let step = norm(delta[0], delta[1]) / norm(y.q, y.q_dot);
-        if !step.is_finite() || (iteration == 0 && step > WARM_START_REACH) {
+        let newton_step = norm(delta[0], delta[1]) / norm(y.q, y.q_dot);
+        let first = previous_newton_step.is_infinite();
+        if !(newton_step.is_finite() && newton_step < previous_newton_step)
+            || (first && newton_step > WARM_START_REACH)
+            || !within_reach(y)
+        {
             return Ok(None);
         }
-        // The remaining error of the new iterate from the last two corrections: where they
-        // contract by at most QUADRATIC_CONTRACTION the iteration is in Newton's quadratic
-        // regime, e_{k+1} ≈ K e_k² with K ≈ Δ_k/Δ_{k−1}², so e_{k+1} ≈ Δ_k ρ², ρ = Δ_k/Δ_{k−1};
-        // otherwise extrapolated geometrically, Δ_k ρ/(1 − ρ), as the time integration's test
-        // does (which, in the quadratic regime, would integrate one confirming period more).
-        let rate = step / previous_step;
-        let error = if iteration == 0 || rate >= 1.0 || rate.is_nan() {
-            f64::INFINITY
-        } else if rate <= QUADRATIC_CONTRACTION {
-            step * rate * rate
-        } else {
-            step * rate / (1.0 - rate)
-        };
-        previous_step = step;
-        if step < tolerance || error < tolerance {
-            let stable = is_stable(&floquet_multipliers(&map.monodromy));
-            return Ok(stable.then_some(WarmOrbit {
-                start: y,
-                correction: error.min(step),
-                periods: iteration + 1,
-                stats,
-            }));
+        previous_newton_step = newton_step;
+        let mut previous = f64::INFINITY;
+        for _ in 0..CHORD_CHECKS {
+            let sampled = sampled_period(model, y, samples, tolerances);
+            let Some((cycle, cycle_stats)) = diverging_is_none(sampled)? else {
+                return Ok(None);
+            };
+            stats += cycle_stats;
+            periods += 1;
+            let end = cycle[cycle.len() - 1].1;
+            let residual = [end.q - y.q, end.q_dot - y.q_dot];
+            let Ok(chord) = solve2(&jacobian, neg(residual), "warm-start chord step") else {
+                return Ok(None);
+            };
+            let correction = norm(chord[0], chord[1]) / norm(y.q, y.q_dot);
+            if !correction.is_finite() {
+                return Ok(None);
+            }
+            if correction < tolerance {
+                let reach = norm(y.q - from.q, y.q_dot - from.q_dot) / norm(y.q, y.q_dot);
+                if reach > WARM_START_REACH {
+                    return Ok(None);
+                }
+                let mut largest = largest_multiplier(&map.monodromy);
+                if 1.0 - largest <= newton_step {
+                    let Some(here) = diverging_is_none(monodromy_period(model, y, tolerances))?
+                    else {
+                        return Ok(None);
+                    };
+                    stats += here.stats;
+                    periods += 1;
+                    largest = largest_multiplier(&here.monodromy);
+                }
+
+                return Ok((largest < 1.0).then_some(WarmOrbit {
+                    start: y,
+                    correction,
+                    periods,
+                    last_cycle: cycle,
+                    stats,
+                }));
+            }
+            if correction > CHORD_CONTRACTION * previous {
+                break;
+            }
+            previous = correction;
+            y = ModalState {
+                q: y.q + chord[0],
+                q_dot: y.q_dot + chord[1],
+            };
+            if !within_reach(y) {
+                return Ok(None);
+            }
         }
     }
     Ok(None)
+}
+// ANCHOR_END: warm_start
+
+/// The largest modulus of the Floquet multipliers of a monodromy matrix.
+fn largest_multiplier(monodromy: &Matrix2) -> f64 {
+    let [a, b] = floquet_multipliers(monodromy);
+    a.modulus().max(b.modulus())
+}
+
+fn neg(r: [f64; 2]) -> [f64; 2] {
+    [-r[0], -r[1]]
+}
+
+/// An integration that diverges or whose step underflows as `None` (the warm start gives up);
+/// any other error stays an error.
+fn diverging_is_none<T>(result: Result<T>) -> Result<Option<T>> {
+    match result {
+        Ok(value) => Ok(Some(value)),
+        Err(Error::Diverged { .. }) | Err(Error::StepSizeUnderflow { .. }) => Ok(None),
+        Err(e) => Err(e),
+    }
 }
 
 #[cfg(test)]
