@@ -5,6 +5,7 @@
 use crate::error::{Error, Result};
 use crate::numerics::dopri5::{Integrator, ModalState, Stats, System, Tolerances};
 use crate::numerics::math;
+use crate::numerics::shooting::{warm_start_within, DriveFamily, Reach};
 
 /// A system forced at one angular frequency (its period is the Poincaré map's).
 pub trait Forced: System<ModalState> {
@@ -73,14 +74,19 @@ pub fn tolerances(settings: &IntegrationSettings, length_m: f64) -> Tolerances {
 /// - plain iteration: the step between successive points, extrapolated geometrically
 ///   (error ≈ d_k ρ/(1−ρ), ρ = d_k/d_{k−1}), falls below `steady_tolerance` relative to the
 ///   amplitude, twice in a row;
-/// - from cycle [`NEWTON_WARMUP_CYCLES`] on (and every 20 cycles after a failed attempt),
-///   Newton's method on P(y) − y = 0 from the current point: accepted only if its first
-///   correction is small (the trajectory is already near the orbit it approaches), its last
-///   correction is below `steady_tolerance`, and the orbit is stable (both eigenvalues of the
-///   finite-difference monodromy matrix inside the unit circle) — so it finds the attractor
-///   that the trajectory from `start` is heading for, in fewer cycles.
-pub fn integrate_to_steady_state(
-    model: &impl Forced,
+/// - Newton's method on P(y) − y = 0 from the current point with the variational monodromy
+///   ([`warm_start_within`], its answer checked by its own sampled period), tried once early,
+///   at cycle [`EARLY_NEWTON_CYCLE`], accepted only where the trajectory's last period is
+///   already the found orbit's linearised period map ([`follows_the_linearisation`]: it is in
+///   the orbit's neighbourhood of attraction), and from cycle [`NEWTON_WARMUP_CYCLES`] on,
+///   every 20 cycles, accepted only if its first correction is at most
+///   [`TRANSIENT_NEWTON_REACH`] of the orbit (the trajectory is already near the orbit it
+///   approaches); either way its last correction below `steady_tolerance`,
+///   and the orbit stable (both Floquet multipliers inside the unit circle) — so it finds the
+///   attractor that the trajectory from `start` is heading for, in fewer cycles. A failed
+///   attempt leaves the trajectory and its integrator as they were (its periods are counted).
+pub fn integrate_to_steady_state<M: DriveFamily>(
+    model: &M,
     start: ModalState,
     settings: &IntegrationSettings,
     tolerances: Tolerances,
@@ -93,6 +99,8 @@ pub fn integrate_to_steady_state(
     let mut passes = 0;
     let mut drift = f64::INFINITY;
     let mut extra_cycles = 0;
+    let mut attempts = Stats::default();
+    let mut before;
     for cycle in 1..=settings.max_cycles {
         if cycle + extra_cycles > settings.max_cycles {
             break;
@@ -110,22 +118,52 @@ pub fn integrate_to_steady_state(
             f64::INFINITY
         };
         previous_step = step;
+        before = y;
         y = y_next;
         if drift < settings.steady_tolerance {
             passes += 1;
         } else {
             passes = 0;
         }
-        let newton_now =
+        // Early, once, with a reach as wide as the orbit, accepted only where the trajectory
+        // already follows the orbit's linearisation; then at the warm-up's end and every 20
+        // cycles after.
+        let early = cycle == EARLY_NEWTON_CYCLE && passes < 2;
+        let after_warm_up =
             cycle >= NEWTON_WARMUP_CYCLES && (cycle - NEWTON_WARMUP_CYCLES) % 20 == 0 && passes < 2;
-        if newton_now {
-            let (found, used) =
-                newton_fixed_point(model, &mut integrator, y, period, settings.steady_tolerance)?;
-            extra_cycles += used;
-            if let Some((fixed, correction)) = found {
-                y = fixed;
-                drift = correction;
-                passes = 2;
+        if early || after_warm_up {
+            let reach = if early {
+                Reach {
+                    distance: EARLY_NEWTON_REACH,
+                    follows_from: Some(before),
+                }
+            } else {
+                Reach::within(TRANSIENT_NEWTON_REACH)
+            };
+            let attempt = warm_start_within(
+                model,
+                y,
+                y,
+                reach,
+                settings.samples_per_cycle,
+                settings.steady_tolerance,
+                tolerances,
+            )?;
+            extra_cycles += attempt.periods();
+            attempts += attempt.stats();
+            if let Some(orbit) = attempt.found() {
+                let (half_ptp, first, mean) = cycle_measures(&orbit.last_cycle, period);
+                let mut stats = integrator.stats;
+                stats += attempts;
+                return Ok(SteadyState {
+                    cycles: cycle + extra_cycles,
+                    drift: orbit.correction,
+                    last_cycle: orbit.last_cycle,
+                    half_peak_to_peak_m: half_ptp,
+                    first_harmonic_m: first,
+                    mean_m: mean,
+                    stats,
+                });
             }
         }
         if passes >= 2 {
@@ -139,6 +177,8 @@ pub fn integrate_to_steady_state(
                 settings.samples_per_cycle,
             )?;
             let (half_ptp, first, mean) = cycle_measures(&last_cycle, period);
+            let mut stats = integrator.stats;
+            stats += attempts;
             return Ok(SteadyState {
                 cycles: cycle + extra_cycles,
                 drift,
@@ -149,7 +189,7 @@ pub fn integrate_to_steady_state(
                 half_peak_to_peak_m: half_ptp,
                 first_harmonic_m: first,
                 mean_m: mean,
-                stats: integrator.stats,
+                stats,
             });
         }
     }
@@ -159,93 +199,28 @@ pub fn integrate_to_steady_state(
     })
 }
 
-/// Forcing cycles integrated from rest before Newton's method on the Poincaré map is tried
-/// (see [`integrate_to_steady_state`]): about a transient decay time at the damping ratios
-/// of the parameter files, so that the state is already near the orbit it approaches.
+/// Forcing cycles integrated from rest before Newton's method on the Poincaré map is tried by
+/// distance (see [`integrate_to_steady_state`]): about a transient decay time at the damping
+/// ratios of the parameter files, so that the state is already near the orbit it approaches.
 pub const NEWTON_WARMUP_CYCLES: usize = 10;
 
-/// Newton's method on F(y) = P(y) − y, P the one-period map, with a forward-difference
-/// Jacobian. Returns the fixed point and its last relative correction when it converges to a
-/// stable orbit from nearby, and the number of periods integrated either way. An iterate that
-/// leaves for where the integration diverges (or its step size collapses) is a failed attempt,
-/// not an error: the plain iteration then goes on with the integrator as it was.
-fn newton_fixed_point(
-    model: &impl Forced,
-    integrator: &mut Integrator<ModalState>,
-    start: ModalState,
-    period: f64,
-    tolerance: f64,
-) -> Result<(Option<(ModalState, f64)>, usize)> {
-    let saved = integrator.clone();
-    let mut cycles = 0;
-    match newton_iterations(model, integrator, start, period, tolerance, &mut cycles) {
-        Err(Error::Diverged { .. }) | Err(Error::StepSizeUnderflow { .. }) => {
-            let stats = integrator.stats;
-            *integrator = saved;
-            integrator.stats = stats;
-            Ok((None, cycles))
-        }
-        outcome => outcome.map(|found| (found, cycles)),
-    }
-}
+/// The largest first Newton correction, relative to the orbit, from a point of the transient
+/// from rest after [`NEWTON_WARMUP_CYCLES`] for which the trajectory is taken to be near the
+/// orbit it approaches (wider than a sweep step's reach, `shooting::WARM_START_REACH`: what is
+/// left of the transient after the warm-up, not one grid step).
+pub const TRANSIENT_NEWTON_REACH: f64 = 0.5;
 
-/// The iterations of [`newton_fixed_point`], counting the periods integrated in `cycles`.
-fn newton_iterations(
-    model: &impl Forced,
-    integrator: &mut Integrator<ModalState>,
-    start: ModalState,
-    period: f64,
-    tolerance: f64,
-    cycles: &mut usize,
-) -> Result<Option<(ModalState, f64)>> {
-    let w = model.drive_rad_s();
-    let norm = |a: ModalState| (a.q * a.q + (a.q_dot / w).powi(2)).sqrt();
-    let mut y = start;
-    for iteration in 0..8 {
-        let mut p = y;
-        integrator.advance(model, 0.0, &mut p, period)?;
-        *cycles += 1;
-        let scale = norm(p).max(1e-300);
-        let (dq, dv) = (1e-6 * scale, 1e-6 * scale * w);
-        let mut pq = ModalState { q: y.q + dq, ..y };
-        integrator.advance(model, 0.0, &mut pq, period)?;
-        *cycles += 1;
-        let mut pv = ModalState {
-            q_dot: y.q_dot + dv,
-            ..y
-        };
-        integrator.advance(model, 0.0, &mut pv, period)?;
-        *cycles += 1;
-        // Monodromy matrix J = ∂P/∂y and the Newton system (J − I) Δ = −(P(y) − y).
-        let (j00, j01) = ((pq.q - p.q) / dq, (pv.q - p.q) / dv);
-        let (j10, j11) = ((pq.q_dot - p.q_dot) / dq, (pv.q_dot - p.q_dot) / dv);
-        let (a, b, c, d) = (j00 - 1.0, j01, j10, j11 - 1.0);
-        let det = a * d - b * c;
-        if !det.is_finite() || det == 0.0 {
-            return Ok(None);
-        }
-        let (fq, fv) = (p.q - y.q, p.q_dot - y.q_dot);
-        let delta = ModalState {
-            q: (-fq * d + b * fv) / det,
-            q_dot: (c * fq - a * fv) / det,
-        };
-        let step = norm(delta) / scale;
-        if !step.is_finite() || (iteration == 0 && step > 0.5) {
-            return Ok(None);
-        }
-        y = ModalState {
-            q: y.q + delta.q,
-            q_dot: y.q_dot + delta.q_dot,
-        };
-        if step < tolerance {
-            // Stable iff both eigenvalues of J lie inside the unit circle (2×2 Jury test).
-            let (trace, det_j) = (j00 + j11, j00 * j11 - j01 * j10);
-            let stable = det_j.abs() < 1.0 && trace.abs() < 1.0 + det_j;
-            return Ok(stable.then_some((y, step)));
-        }
-    }
-    Ok(None)
-}
+/// The cycle of the early Newton attempt of [`integrate_to_steady_state`]: after the first
+/// period, which must already follow the found orbit's linearisation — the motion from rest
+/// is then in the orbit's linear neighbourhood all along (a nearly linear wing, such as
+/// `consistent` far from its resonance, settles in 5 cycles instead of 14); where it does not
+/// (the hardening `paper` wing), the attempt costs one to three periods.
+pub const EARLY_NEWTON_CYCLE: usize = 1;
+
+/// The reach of the early attempt: an orbit up to three times its own size from the state after
+/// one period (the test of the linearisation, not the distance, decides; the reach only stops
+/// a runaway iterate).
+pub const EARLY_NEWTON_REACH: f64 = 3.0;
 // ANCHOR_END: steady
 
 /// Samples (t, state) at `samples` equal steps over [t0, t0 + duration) and the end point.

@@ -549,7 +549,10 @@ impl<M: DriveFamily> Curve for OrbitFamily<'_, M> {
 mod fold;
 mod warm;
 pub use fold::{bordered_test_function, fold_borders, locate_fold, FoldPoint};
-pub use warm::{warm_start_orbit, WarmOrbit, WARM_START_REACH};
+pub use warm::{
+    follows_the_linearisation, warm_start_orbit, warm_start_within, Reach, WarmOrbit, WarmStart,
+    LINEAR_NEIGHBOURHOOD, WARM_START_REACH,
+};
 
 #[cfg(test)]
 mod tests;

@@ -13,7 +13,7 @@ use crate::numerics::periodic::{
     SteadyState,
 };
 use crate::numerics::quadrature::Quadrature;
-use crate::numerics::shooting::warm_start_orbit;
+use crate::numerics::shooting::{warm_start_within, Reach, WarmOrbit, WarmStart, WARM_START_REACH};
 use crate::structure::beam::Beam;
 use crate::structure::galerkin::{galerkin_coefficients, GalerkinCoefficients};
 use crate::structure::mms::{self, Branch, ResponseEquation};
@@ -270,26 +270,42 @@ impl StructuralModel {
         let steady_tolerance = self.integration.steady_tolerance;
         let samples = self.integration.samples_per_cycle;
         let period = drive_period_s(self.drive_rad_s)?;
-        let warm = |from: ModalState, guess: ModalState| {
-            warm_start_orbit(&reduced, from, guess, samples, steady_tolerance, tol)
-        };
         let (mut y, mut integrated, mut chunk) = (start, 0, 2);
         let mut stats = Stats::default();
+        let mut warm = |from: ModalState, guess: ModalState| -> Result<Option<WarmOrbit>> {
+            let attempt = warm_start_within(
+                &reduced,
+                from,
+                guess,
+                Reach::within(WARM_START_REACH),
+                samples,
+                steady_tolerance,
+                tol,
+            )?;
+            if let WarmStart::GaveUp { periods, stats: s } = attempt {
+                integrated += periods;
+                stats += s;
+            }
+            Ok(attempt.found())
+        };
         let mut orbit = warm(y, guess)?;
         if orbit.is_none() && guess != start {
             orbit = warm(y, y)?;
         }
+        let mut chunked = (0, Stats::default());
         for _ in 0..SETTLE_CHUNKS {
             if orbit.is_some() {
                 break;
             }
             let mut integrator = Integrator::new(tol, period / 50.0, self.drive_rad_s, &y);
             integrator.advance(&reduced, 0.0, &mut y, chunk as f64 * period)?;
-            stats += integrator.stats;
-            integrated += chunk;
+            chunked.0 += chunk;
+            chunked.1 += integrator.stats;
             chunk *= 2;
             orbit = warm(y, y)?;
         }
+        integrated += chunked.0;
+        stats += chunked.1;
         let Some(orbit) = orbit else {
             let mut steady = self.integrate_from(voltage_v, y)?;
             steady.cycles += integrated;

@@ -20,9 +20,76 @@ const WARM_START_ITERATIONS: usize = 8;
 /// Sampled periods of chord steps after one Newton step before another Newton step is taken.
 const CHORD_CHECKS: usize = 3;
 
-/// Contraction of successive chord corrections above which a Newton step (a fresh monodromy)
-/// is taken instead of another chord step.
-const CHORD_CONTRACTION: f64 = 0.5;
+/// A check's correction, relative to the step before it, above which a Newton step (a fresh
+/// monodromy) is taken instead of a chord step. The next chord correction is about this
+/// ratio times the last (as measured along the transients from rest of both configurations),
+/// so below it a chord step, at the cost of a sampled period, gains more than a digit.
+const CHORD_RATIO: f64 = 0.05;
+
+/// A Newton iterate whose predicted error K Δ² exceeds this many tolerances is not checked by
+/// a sampled period (the check would not pass), but taken on by another Newton step.
+const SKIP_CHECK: f64 = 100.0;
+
+/// Which orbit a warm start takes to be the one that the motion from its start heads for.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Reach {
+    /// The largest first Newton correction, and the largest distance of the orbit from the
+    /// start, relative to the orbit (the iterates may stray to twice that).
+    pub distance: f64,
+    /// Where given, the trajectory's state one period before the start: the trajectory's last
+    /// period must also follow the orbit's linearised period map ([`follows_the_linearisation`]),
+    /// checked with the start's monodromy after the first Newton step and with the orbit's
+    /// at the end.
+    pub follows_from: Option<ModalState>,
+}
+
+impl Reach {
+    /// Within `distance` of the start.
+    pub fn within(distance: f64) -> Self {
+        Self {
+            distance,
+            follows_from: None,
+        }
+    }
+}
+
+/// What a warm start came to: the orbit, or the periods it spent before giving up.
+#[derive(Debug, Clone, PartialEq)]
+pub enum WarmStart {
+    Found(WarmOrbit),
+    GaveUp {
+        /// Periods integrated (the variational ones and the sampled ones).
+        periods: usize,
+        /// The integrations' counters, summed.
+        stats: Stats,
+    },
+}
+
+impl WarmStart {
+    /// The orbit, if one was found.
+    pub fn found(self) -> Option<WarmOrbit> {
+        match self {
+            WarmStart::Found(orbit) => Some(orbit),
+            WarmStart::GaveUp { .. } => None,
+        }
+    }
+
+    /// Periods integrated, found or not.
+    pub fn periods(&self) -> usize {
+        match self {
+            WarmStart::Found(orbit) => orbit.periods,
+            WarmStart::GaveUp { periods, .. } => *periods,
+        }
+    }
+
+    /// The integrations' counters, found or not.
+    pub fn stats(&self) -> Stats {
+        match self {
+            WarmStart::Found(orbit) => orbit.stats,
+            WarmStart::GaveUp { stats, .. } => *stats,
+        }
+    }
+}
 
 /// A stable orbit reached from a warm start.
 #[derive(Debug, Clone, PartialEq)]
@@ -36,6 +103,9 @@ pub struct WarmOrbit {
     pub periods: usize,
     /// The period from `start`, sampled like a time-integrated one ([`sampled_period`]).
     pub last_cycle: Vec<(f64, ModalState)>,
+    /// The monodromy matrix of the orbit: that of the last Newton iterate, or of `start` where
+    /// it was computed there (for the stability check).
+    pub monodromy: Matrix2,
     /// The integrations' counters, summed.
     pub stats: Stats,
 }
@@ -162,97 +232,210 @@ pub fn warm_start_orbit<M: DriveFamily>(
     tolerance: f64,
     tolerances: Tolerances,
 ) -> Result<Option<WarmOrbit>> {
+    warm_start_within(
+        model,
+        from,
+        guess,
+        Reach::within(WARM_START_REACH),
+        samples,
+        tolerance,
+        tolerances,
+    )
+    .map(WarmStart::found)
+}
+
+/// [`warm_start_orbit`] with the reach given: the largest first Newton correction, and the
+/// largest distance of the orbit from `from`, relative to the orbit (the iterates may stray to
+/// twice that); what it spent where it gave up.
+pub fn warm_start_within<M: DriveFamily>(
+    model: &M,
+    from: ModalState,
+    guess: ModalState,
+    reach: Reach,
+    samples: usize,
+    tolerance: f64,
+    tolerances: Tolerances,
+) -> Result<WarmStart> {
     let w = model.drive_rad_s();
     let norm = |q: f64, v: f64| math::hypot(q, v / w);
+    let relative = |d: [f64; 2], y: ModalState| norm(d[0], d[1]) / norm(y.q, y.q_dot);
     // An iterate this far from `from` is not on its way to an orbit within reach of it (and
     // the periods of a runaway iterate are long to integrate).
     let within_reach = |y: ModalState| {
-        norm(y.q - from.q, y.q_dot - from.q_dot) <= 2.0 * WARM_START_REACH * norm(y.q, y.q_dot)
+        norm(y.q - from.q, y.q_dot - from.q_dot) <= 2.0 * reach.distance * norm(y.q, y.q_dot)
+    };
+    // The trajectory's last period against the linearisation M about the orbit estimate o.
+    let follows = |m: &Matrix2, o: ModalState| {
+        reach
+            .follows_from
+            .is_none_or(|before| follows_the_linearisation(m, o, before, from, w))
+    };
+    let add = |y: ModalState, d: [f64; 2]| ModalState {
+        q: y.q + d[0],
+        q_dot: y.q_dot + d[1],
     };
     let mut y = guess;
     let mut previous_newton_step = f64::INFINITY;
+    // Newton's quadratic constant, error ≈ K Δ², once a check has measured an error.
+    let mut quadratic: Option<f64> = None;
     let mut stats = Stats::default();
     let mut periods = 0;
     for _ in 0..WARM_START_ITERATIONS {
         let Some(map) = diverging_is_none(monodromy_period(model, y, tolerances))? else {
-            return Ok(None);
+            return Ok(gave_up(periods, stats));
         };
         stats += map.stats;
         periods += 1;
         let jacobian = identity_minus(&map.monodromy);
         let Ok(delta) = solve2(&jacobian, neg(map.residual()), "warm-start Newton step") else {
-            return Ok(None);
+            return Ok(gave_up(periods, stats));
         };
-        y = ModalState {
-            q: y.q + delta[0],
-            q_dot: y.q_dot + delta[1],
-        };
-        let newton_step = norm(delta[0], delta[1]) / norm(y.q, y.q_dot);
+        y = add(y, delta);
+        let newton_step = relative(delta, y);
         let first = previous_newton_step.is_infinite();
         if !(newton_step.is_finite() && newton_step < previous_newton_step)
-            || (first && newton_step > WARM_START_REACH)
+            || (first && newton_step > reach.distance)
+            || !follows(&map.monodromy, y)
             || !within_reach(y)
         {
-            return Ok(None);
+            return Ok(gave_up(periods, stats));
         }
         previous_newton_step = newton_step;
-        let mut previous = f64::INFINITY;
-        for _ in 0..CHORD_CHECKS {
+        // Where the last check's quadratic constant says this iterate is still far from the
+        // orbit, the next Newton step rather than a sampled period that would not pass.
+        if quadratic.is_some_and(|k| k * newton_step * newton_step > SKIP_CHECK * tolerance) {
+            continue;
+        }
+        let mut step = newton_step;
+        for check in 0..CHORD_CHECKS {
             let sampled = sampled_period(model, y, samples, tolerances);
             let Some((cycle, cycle_stats)) = diverging_is_none(sampled)? else {
-                return Ok(None);
+                return Ok(gave_up(periods, stats));
             };
             stats += cycle_stats;
             periods += 1;
             let end = cycle[cycle.len() - 1].1;
             let residual = [end.q - y.q, end.q_dot - y.q_dot];
             let Ok(chord) = solve2(&jacobian, neg(residual), "warm-start chord step") else {
-                return Ok(None);
+                return Ok(gave_up(periods, stats));
             };
-            let correction = norm(chord[0], chord[1]) / norm(y.q, y.q_dot);
+            let correction = relative(chord, y);
             if !correction.is_finite() {
-                return Ok(None);
+                return Ok(gave_up(periods, stats));
             }
             if correction < tolerance {
-                let reach = norm(y.q - from.q, y.q_dot - from.q_dot) / norm(y.q, y.q_dot);
-                if reach > WARM_START_REACH {
-                    return Ok(None);
-                }
-                let mut largest = largest_multiplier(&map.monodromy);
-                if 1.0 - largest <= newton_step {
-                    let Some(here) = diverging_is_none(monodromy_period(model, y, tolerances))?
-                    else {
-                        return Ok(None);
-                    };
-                    stats += here.stats;
-                    periods += 1;
-                    largest = largest_multiplier(&here.monodromy);
-                }
-
-                return Ok((largest < 1.0).then_some(WarmOrbit {
-                    start: y,
+                return accept(
+                    model,
+                    from,
+                    y,
+                    cycle,
                     correction,
+                    &map,
+                    newton_step,
+                    reach,
                     periods,
-                    last_cycle: cycle,
                     stats,
-                }));
+                    tolerances,
+                );
             }
-            if correction > CHORD_CONTRACTION * previous {
+            if check == 0 {
+                quadratic = Some(correction / (newton_step * newton_step));
+            }
+            // A chord step contracts by about (its correction / the step before it) times a
+            // small factor; where that is not small, a fresh monodromy does better.
+            if correction > CHORD_RATIO * step {
                 break;
             }
-            previous = correction;
-            y = ModalState {
-                q: y.q + chord[0],
-                q_dot: y.q_dot + chord[1],
-            };
+            step = correction;
+            y = add(y, chord);
             if !within_reach(y) {
-                return Ok(None);
+                return Ok(gave_up(periods, stats));
             }
         }
     }
-    Ok(None)
+    Ok(gave_up(periods, stats))
+}
+
+/// The converged iterate `y` with its sampled period, if it is the orbit the motion from
+/// `from` heads for: within reach, following the trajectory's linearisation where asked, and
+/// stable — its multipliers from the monodromy at hand, a Newton step away, or, where that
+/// leaves the largest closer to 1 than the step, from one computed at `y`.
+#[allow(clippy::too_many_arguments)]
+fn accept<M: DriveFamily>(
+    model: &M,
+    from: ModalState,
+    y: ModalState,
+    cycle: Vec<(f64, ModalState)>,
+    correction: f64,
+    map: &MonodromyPeriod,
+    newton_step: f64,
+    reach: Reach,
+    mut periods: usize,
+    mut stats: Stats,
+    tolerances: Tolerances,
+) -> Result<WarmStart> {
+    let w = model.drive_rad_s();
+    let norm = |q: f64, v: f64| math::hypot(q, v / w);
+    let distance = norm(y.q - from.q, y.q_dot - from.q_dot) / norm(y.q, y.q_dot);
+    if distance > reach.distance {
+        return Ok(gave_up(periods, stats));
+    }
+    let mut monodromy = map.monodromy;
+    let mut largest = largest_multiplier(&monodromy);
+    if 1.0 - largest <= newton_step {
+        let Some(here) = diverging_is_none(monodromy_period(model, y, tolerances))? else {
+            return Ok(gave_up(periods, stats));
+        };
+        stats += here.stats;
+        periods += 1;
+        monodromy = here.monodromy;
+        largest = largest_multiplier(&monodromy);
+    }
+    let follows = reach
+        .follows_from
+        .is_none_or(|before| follows_the_linearisation(&monodromy, y, before, from, w));
+    if largest >= 1.0 || !follows {
+        return Ok(gave_up(periods, stats));
+    }
+    Ok(WarmStart::Found(WarmOrbit {
+        start: y,
+        correction,
+        periods,
+        last_cycle: cycle,
+        monodromy,
+        stats,
+    }))
 }
 // ANCHOR_END: warm_start
+
+fn gave_up(periods: usize, stats: Stats) -> WarmStart {
+    WarmStart::GaveUp { periods, stats }
+}
+
+/// Largest nonlinear part of a trajectory's step, relative to its linear part, for which the
+/// trajectory counts as in the linear neighbourhood of an orbit ([`follows_the_linearisation`]).
+pub const LINEAR_NEIGHBOURHOOD: f64 = 0.1;
+
+/// Whether a trajectory's step over one period, `before` → `after` (at forcing phase zero),
+/// is the linearised period map about the orbit through `orbit` with monodromy M: with
+/// e = y − y0, the remainder
+/// |e_after − M e_before| at most [`LINEAR_NEIGHBOURHOOD`] of |M e_before| (norm
+/// √(q² + (q̇/Ω)²)). A trajectory that follows the linearisation of a stable orbit is in the
+/// orbit's neighbourhood of attraction, however far from it in per cent.
+pub fn follows_the_linearisation(
+    monodromy: &Matrix2,
+    orbit: ModalState,
+    before: ModalState,
+    after: ModalState,
+    drive_rad_s: f64,
+) -> bool {
+    let e_before = [before.q - orbit.q, before.q_dot - orbit.q_dot];
+    let e_after = [after.q - orbit.q, after.q_dot - orbit.q_dot];
+    let linear = mat_vec(monodromy, e_before);
+    let norm = |v: [f64; 2]| math::hypot(v[0], v[1] / drive_rad_s);
+    let remainder = norm([e_after[0] - linear[0], e_after[1] - linear[1]]);
+    remainder <= LINEAR_NEIGHBOURHOOD * norm(linear)
+}
 
 /// The largest modulus of the Floquet multipliers of a monodromy matrix.
 fn largest_multiplier(monodromy: &Matrix2) -> f64 {
