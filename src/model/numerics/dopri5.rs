@@ -187,6 +187,14 @@ const E4: f64 = 71.0 / 1920.0;
 const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
+// Dense output of Shampine (1986), as in Hairer, Nørsett & Wanner (1993), §II.6 (DOPRI5's
+// CONTD5): y(t + θh) = y + θ(y₁ − y) + θ(1−θ)[r₃ + θ(r₄ + (1−θ) h Σ dᵢkᵢ)], of order 4.
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
 
 /// Stage buffers of one step.
 #[derive(Debug, Clone)]
@@ -253,6 +261,29 @@ impl<S: OdeState> Stages<S> {
         );
     }
     // ANCHOR_END: dopri_step
+
+    /// The dense output of the step of size h just taken from `y`, at y(t + θh), θ ∈ [0, 1]:
+    /// Shampine's interpolant written as y + h Σ wᵢ(θ) kᵢ, with y₁ − y = h Σ bᵢ kᵢ, so that
+    /// a = θ²(3 − 2θ) weighs the step, s = θ²(1 − θ)² the dᵢ; w = b at θ = 1, 0 at θ = 0.
+    fn dense_into(&self, out: &mut S, y: &S, h: f64, theta: f64) {
+        let [k1, _, k3, k4, k5, k6, k7] = &self.k;
+        let one_minus = 1.0 - theta;
+        let a = theta * theta * (3.0 - 2.0 * theta);
+        let s = theta * theta * one_minus * one_minus;
+        S::combine_into(
+            out,
+            Some(y),
+            h,
+            &[
+                (a * B1 + theta * one_minus * one_minus + D1 * s, k1),
+                (a * B3 + D3 * s, k3),
+                (a * B4 + D4 * s, k4),
+                (a * B5 + D5 * s, k5),
+                (a * B6 + D6 * s, k6),
+                (-theta * theta * one_minus + D7 * s, k7),
+            ],
+        );
+    }
 }
 
 /// One Dormand–Prince step of size h from (t, y): (y_new, f(t + h, y_new), error estimate).
@@ -349,12 +380,19 @@ impl<S: OdeState> Integrator<S> {
     // ANCHOR: advance
     /// Advance `y` from t exactly to t_end with error-controlled steps (elementary controller
     /// with safety factor 0.9 and step ratio bounded to [0.2, 5]).
-    pub fn advance(
+    pub fn advance(&mut self, sys: &impl System<S>, t: f64, y: &mut S, t_end: f64) -> Result<()> {
+        self.advance_with(sys, t, y, t_end, |_, _, _, _| {})
+    }
+
+    /// [`Self::advance`], telling `on_step` of each accepted step before it is taken up:
+    /// (t, h, the state at t, the stages, with the new state at t + h and its rate).
+    fn advance_with(
         &mut self,
         sys: &impl System<S>,
         mut t: f64,
         y: &mut S,
         t_end: f64,
+        mut on_step: impl FnMut(f64, f64, &S, &Stages<S>),
     ) -> Result<()> {
         let tol = self.tolerances;
         sys.rhs_into(t, y, &mut self.stages.k[0]);
@@ -378,6 +416,7 @@ impl<S: OdeState> Integrator<S> {
             }
             let factor = step_factor(e);
             if e <= 1.0 {
+                on_step(t, h, y, st);
                 t = if last { t_end } else { t + h };
                 let st = &mut self.stages;
                 std::mem::swap(y, &mut st.y_new);
@@ -403,6 +442,37 @@ impl<S: OdeState> Integrator<S> {
             }
         }
         Ok(())
+    }
+
+    /// Advance `y` from t0 to t0 + duration as [`Self::advance`] does (the same steps), and
+    /// sample it at t0 + duration·i/samples, i = 0, …, samples: inside a step from the dense
+    /// output ([`Stages::dense_into`]), at the end the state the integration lands on.
+    pub fn advance_sampled(
+        &mut self,
+        sys: &impl System<S>,
+        t0: f64,
+        y: &mut S,
+        duration: f64,
+        samples: usize,
+    ) -> Result<Vec<(f64, S)>> {
+        let time = |i: usize| t0 + duration * i as f64 / samples as f64;
+        let mut out = Vec::with_capacity(samples + 1);
+        out.push((t0, y.clone()));
+        let mut next = 1;
+        let t_end = t0 + duration;
+        self.advance_with(sys, t0, y, t_end, |t, h, y0, stages| {
+            while next < samples && time(next) < t + h {
+                let mut sample = y0.clone();
+                stages.dense_into(&mut sample, y0, h, (time(next) - t) / h);
+                out.push((time(next), sample));
+                next += 1;
+            }
+        })?;
+        while next <= samples {
+            out.push((time(next), y.clone()));
+            next += 1;
+        }
+        Ok(out)
     }
     // ANCHOR_END: advance
 }
@@ -444,6 +514,44 @@ mod tests {
         integ.advance(&Harmonic, 0.0, &mut y, t_end).unwrap();
         assert!((y.q - t_end.cos()).abs() < 1e-8, "q = {}", y.q);
         assert!((y.q_dot + t_end.sin()).abs() < 1e-8);
+    }
+
+    /// The dense output has order 4 at least (local error O(h⁵): halving h divides it by 32 or
+    /// more; 64 on this linear problem), is the step's own end at θ = 1, and a sampled advance
+    /// takes the steps of a plain one.
+    #[test]
+    fn the_dense_output_is_of_order_four() {
+        let error = |h: f64| {
+            let y = ModalState { q: 1.0, q_dot: 0.0 };
+            let mut st = Stages::new(&y);
+            Harmonic.rhs_into(0.0, &y, &mut st.k[0]);
+            st.step(&Harmonic, 0.0, &y, h);
+            let mut mid = y;
+            st.dense_into(&mut mid, &y, h, 0.4);
+            let mut end = y;
+            st.dense_into(&mut end, &y, h, 1.0);
+            assert!(
+                (end.q - st.y_new.q).abs() < 1e-15 && (end.q_dot - st.y_new.q_dot).abs() < 1e-15
+            );
+            (mid.q - (0.4 * h).cos()).abs()
+        };
+        let ratio = error(0.2) / error(0.1);
+        assert!(ratio > 25.0, "{ratio}");
+        let t_end = 2.0 * std::f64::consts::PI;
+        let mut plain = ModalState { q: 1.0, q_dot: 0.0 };
+        let mut a = Integrator::new(TOL, 0.1, 1.0, &plain);
+        a.advance(&Harmonic, 0.0, &mut plain, t_end).unwrap();
+        let mut sampled = ModalState { q: 1.0, q_dot: 0.0 };
+        let mut b = Integrator::new(TOL, 0.1, 1.0, &sampled);
+        let samples = b
+            .advance_sampled(&Harmonic, 0.0, &mut sampled, t_end, 16)
+            .unwrap();
+        assert_eq!((a.stats, plain), (b.stats, sampled));
+        assert_eq!(samples.len(), 17);
+        assert_eq!(samples[16].1, sampled);
+        for &(t, y) in &samples {
+            assert!((y.q - t.cos()).abs() < 1e-8, "{t}: {}", y.q);
+        }
     }
 
     #[test]

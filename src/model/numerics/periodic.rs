@@ -223,7 +223,10 @@ pub const EARLY_NEWTON_CYCLE: usize = 1;
 pub const EARLY_NEWTON_REACH: f64 = 3.0;
 // ANCHOR_END: steady
 
-/// Samples (t, state) at `samples` equal steps over [t0, t0 + duration) and the end point.
+/// Samples (t, state) at `samples` equal steps over [t0, t0 + duration) and the end point,
+/// from the integrator's dense output between its own steps
+/// ([`Integrator::advance_sampled`]; stopping at each sample took half as many steps again at
+/// 128 samples per period).
 fn record(
     model: &impl Forced,
     integrator: &mut Integrator<ModalState>,
@@ -232,16 +235,8 @@ fn record(
     duration: f64,
     samples: usize,
 ) -> Result<Vec<(f64, ModalState)>> {
-    let mut out = Vec::with_capacity(samples + 1);
     let mut y = start;
-    out.push((t0, y));
-    for i in 1..=samples {
-        let t_prev = t0 + duration * (i - 1) as f64 / samples as f64;
-        let t_next = t0 + duration * i as f64 / samples as f64;
-        integrator.advance(model, t_prev, &mut y, t_next)?;
-        out.push((t_next, y));
-    }
-    Ok(out)
+    integrator.advance_sampled(model, t0, &mut y, duration, samples)
 }
 
 /// (half peak-to-peak, first-harmonic amplitude, mean) of q over one sampled period, the
@@ -269,7 +264,7 @@ pub fn cycle_measures(samples: &[(f64, ModalState)], period: f64) -> (f64, f64, 
 
 /// One period 2π/Ω from `start` (at a cycle boundary, t = 0) sampled at `samples` equal
 /// steps with both ends, as [`SteadyState::last_cycle`] holds it, and the integration's
-/// counters.
+/// counters: the steps of a plain period, the samples from its dense output.
 pub fn sampled_period(
     model: &impl Forced,
     start: ModalState,
