@@ -111,22 +111,13 @@ impl MultiModeSystem<'_> {
     // ANCHOR_END: multimode_rhs
 
     /// One period at `samples` equal steps from `state` at a cycle boundary, and the end
-    /// point: (t, state).
+    /// point: (t, state), from the integrator's dense output between its own steps
+    /// ([`Integrator::advance_sampled`](crate::numerics::dopri5::Integrator::advance_sampled)).
     pub fn record_cycle(&self, state: &[f64], samples: usize) -> Result<Vec<(f64, PhaseVector)>> {
         let period = 2.0 * PI / self.drive_rad_s;
         let mut y = PhaseVector(state.to_vec());
         let mut integrator = self.integrator(&y);
-        let mut out = Vec::with_capacity(samples + 1);
-        out.push((0.0, y.clone()));
-        for i in 1..=samples {
-            let (t0, t1) = (
-                period * (i - 1) as f64 / samples as f64,
-                period * i as f64 / samples as f64,
-            );
-            integrator.advance(self, t0, &mut y, t1)?;
-            out.push((t1, y.clone()));
-        }
-        Ok(out)
+        integrator.advance_sampled(self, 0.0, &mut y, period, samples)
     }
 
     /// The scale of the response (m): the static tip Σₙ |Pₙ V|/Kₙₙ of the linearised
