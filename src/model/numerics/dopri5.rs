@@ -446,7 +446,7 @@ impl<S: OdeState> Integrator<S> {
 
     /// Advance `y` from t0 to t0 + duration as [`Self::advance`] does (the same steps), and
     /// sample it at t0 + duration·i/samples, i = 0, …, samples: inside a step from the dense
-    /// output ([`Stages::dense_into`]), at the end the state the integration lands on.
+    /// output (Shampine's interpolant of the step), at the end the state the integration lands on.
     pub fn advance_sampled(
         &mut self,
         sys: &impl System<S>,

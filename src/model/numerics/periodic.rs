@@ -5,7 +5,7 @@
 use crate::error::{Error, Result};
 use crate::numerics::dopri5::{Integrator, ModalState, Stats, System, Tolerances};
 use crate::numerics::math;
-use crate::numerics::shooting::{warm_start_within, DriveFamily, Reach};
+use crate::numerics::shooting::{warm_start_within, DriveFamily, Reach, WarmOrbit};
 
 /// A system forced at one angular frequency (its period is the Poincaré map's).
 pub trait Forced: System<ModalState> {
@@ -45,6 +45,23 @@ pub struct SteadyState {
     pub stats: Stats,
 }
 
+impl SteadyState {
+    /// The steady state of an orbit found by Newton shooting, its last cycle the orbit's own
+    /// sampled period; `cycles` and `stats` are the whole search's, the orbit's included.
+    pub fn of_orbit(orbit: WarmOrbit, cycles: usize, stats: Stats, period_s: f64) -> Self {
+        let (half_ptp, first, mean) = cycle_measures(&orbit.last_cycle, period_s);
+        SteadyState {
+            cycles,
+            drift: orbit.correction,
+            last_cycle: orbit.last_cycle,
+            half_peak_to_peak_m: half_ptp,
+            first_harmonic_m: first,
+            mean_m: mean,
+            stats,
+        }
+    }
+}
+
 /// The period 2π/ω (s) of a drive ω (rad/s); a drive that is not finite and positive is an
 /// input error.
 pub fn drive_period_s(drive_rad_s: f64) -> Result<f64> {
@@ -77,7 +94,7 @@ pub fn tolerances(settings: &IntegrationSettings, length_m: f64) -> Tolerances {
 /// - Newton's method on P(y) − y = 0 from the current point with the variational monodromy
 ///   ([`warm_start_within`], its answer checked by its own sampled period), tried once early,
 ///   at cycle [`EARLY_NEWTON_CYCLE`], accepted only where the trajectory's last period is
-///   already the found orbit's linearised period map ([`follows_the_linearisation`]: it is in
+///   already the found orbit's linearised period map ([`follows_the_linearisation`](crate::numerics::shooting::follows_the_linearisation): it is in
 ///   the orbit's neighbourhood of attraction), and from cycle [`NEWTON_WARMUP_CYCLES`] on,
 ///   every 20 cycles, accepted only if its first correction is at most
 ///   [`TRANSIENT_NEWTON_REACH`] of the orbit (the trajectory is already near the orbit it
@@ -152,18 +169,14 @@ pub fn integrate_to_steady_state<M: DriveFamily>(
             extra_cycles += attempt.periods();
             attempts += attempt.stats();
             if let Some(orbit) = attempt.found() {
-                let (half_ptp, first, mean) = cycle_measures(&orbit.last_cycle, period);
                 let mut stats = integrator.stats;
                 stats += attempts;
-                return Ok(SteadyState {
-                    cycles: cycle + extra_cycles,
-                    drift: orbit.correction,
-                    last_cycle: orbit.last_cycle,
-                    half_peak_to_peak_m: half_ptp,
-                    first_harmonic_m: first,
-                    mean_m: mean,
+                return Ok(SteadyState::of_orbit(
+                    orbit,
+                    cycle + extra_cycles,
                     stats,
-                });
+                    period,
+                ));
             }
         }
         if passes >= 2 {
@@ -213,8 +226,8 @@ pub const TRANSIENT_NEWTON_REACH: f64 = 0.5;
 /// The cycle of the early Newton attempt of [`integrate_to_steady_state`]: after the first
 /// period, which must already follow the found orbit's linearisation — the motion from rest
 /// is then in the orbit's linear neighbourhood all along (a nearly linear wing, such as
-/// `consistent` far from its resonance, settles in 5 cycles instead of 14); where it does not
-/// (the hardening `paper` wing), the attempt costs one to three periods.
+/// `consistent` far from its resonance, settles in a few periods instead of after the
+/// warm-up); where it does not (the hardening `paper` wing), the attempt costs a few periods.
 pub const EARLY_NEWTON_CYCLE: usize = 1;
 
 /// The reach of the early attempt: an orbit up to three times its own size from the state after

@@ -9,11 +9,10 @@ use crate::motion::{tip_over_length_angle_rad, SpanwiseShape};
 use crate::numerics::dopri5::{Integrator, ModalState, Stats, Tolerances};
 use crate::numerics::math;
 use crate::numerics::periodic::{
-    cycle_measures, drive_period_s, integrate_to_steady_state, tolerances, IntegrationSettings,
-    SteadyState,
+    drive_period_s, integrate_to_steady_state, tolerances, IntegrationSettings, SteadyState,
 };
 use crate::numerics::quadrature::Quadrature;
-use crate::numerics::shooting::{warm_start_within, Reach, WarmOrbit, WarmStart, WARM_START_REACH};
+use crate::numerics::shooting::{warm_start_within, Reach, WarmStart, WARM_START_REACH};
 use crate::structure::beam::Beam;
 use crate::structure::galerkin::{galerkin_coefficients, GalerkinCoefficients};
 use crate::structure::mms::{self, Branch, ResponseEquation};
@@ -247,7 +246,7 @@ impl StructuralModel {
 
     /// The periodic steady state of Eq. (11) at voltage V that the motion from `start` settles
     /// on, `guess` a prediction of its orbit's state at phase zero (a sweep's extrapolation
-    /// from its last two steps): Newton shooting from `guess`, then from `start`, where it
+    /// from its last steps): Newton shooting from `guess`, then from `start`, where it
     /// reaches a stable orbit within reach of `start` (`shooting::warm_start_orbit`, to the
     /// steady-state tolerance, checked by the orbit's own sampled period). Where it does not,
     /// the motion from `start` is integrated in time, and the shooting tried again from where
@@ -270,59 +269,45 @@ impl StructuralModel {
         let steady_tolerance = self.integration.steady_tolerance;
         let samples = self.integration.samples_per_cycle;
         let period = drive_period_s(self.drive_rad_s)?;
-        let (mut y, mut integrated, mut chunk) = (start, 0, 2);
-        let mut stats = Stats::default();
-        let mut warm = |from: ModalState, guess: ModalState| -> Result<Option<WarmOrbit>> {
-            let attempt = warm_start_within(
-                &reduced,
-                from,
-                guess,
-                Reach::within(WARM_START_REACH),
-                samples,
-                steady_tolerance,
-                tol,
-            )?;
-            if let WarmStart::GaveUp { periods, stats: s } = attempt {
-                integrated += periods;
-                stats += s;
-            }
-            Ok(attempt.found())
+        let warm = |from: ModalState, guess: ModalState| {
+            let reach = Reach::within(WARM_START_REACH);
+            warm_start_within(&reduced, from, guess, reach, samples, steady_tolerance, tol)
         };
-        let mut orbit = warm(y, guess)?;
+        // Every period integrated counts, those of the attempts that gave up too.
+        let (mut cycles, mut stats) = (0, Stats::default());
+        let mut spend = |attempt: WarmStart| {
+            cycles += attempt.periods();
+            stats += attempt.stats();
+            attempt.found()
+        };
+        let (mut y, mut chunk) = (start, 2);
+        let mut orbit = spend(warm(y, guess)?);
         if orbit.is_none() && guess != start {
-            orbit = warm(y, y)?;
+            orbit = spend(warm(y, y)?);
         }
-        let mut chunked = (0, Stats::default());
+        let mut integrated = (0, Stats::default());
         for _ in 0..SETTLE_CHUNKS {
             if orbit.is_some() {
                 break;
             }
             let mut integrator = Integrator::new(tol, period / 50.0, self.drive_rad_s, &y);
             integrator.advance(&reduced, 0.0, &mut y, chunk as f64 * period)?;
-            chunked.0 += chunk;
-            chunked.1 += integrator.stats;
+            integrated.0 += chunk;
+            integrated.1 += integrator.stats;
             chunk *= 2;
-            orbit = warm(y, y)?;
+            orbit = spend(warm(y, y)?);
         }
-        integrated += chunked.0;
-        stats += chunked.1;
-        let Some(orbit) = orbit else {
-            let mut steady = self.integrate_from(voltage_v, y)?;
-            steady.cycles += integrated;
-            steady.stats += stats;
-            return Ok(steady);
-        };
-        stats += orbit.stats;
-        let (half_ptp, first, mean) = cycle_measures(&orbit.last_cycle, period);
-        Ok(SteadyState {
-            cycles: integrated + orbit.periods,
-            drift: orbit.correction,
-            last_cycle: orbit.last_cycle,
-            half_peak_to_peak_m: half_ptp,
-            first_harmonic_m: first,
-            mean_m: mean,
-            stats,
-        })
+        cycles += integrated.0;
+        stats += integrated.1;
+        match orbit {
+            Some(orbit) => Ok(SteadyState::of_orbit(orbit, cycles, stats, period)),
+            None => {
+                let mut steady = self.integrate_from(voltage_v, y)?;
+                steady.cycles += cycles;
+                steady.stats += stats;
+                Ok(steady)
+            }
+        }
     }
     // ANCHOR_END: settle_from
 

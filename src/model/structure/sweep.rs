@@ -130,8 +130,8 @@ fn check(voltage_v: f64, s: &SweepSettings) -> Result<()> {
 /// Bring Eq. (11) at each frequency in turn to the periodic steady state it settles on
 /// ([`StructuralModel::settle_near`]), each from the state the previous step ended in
 /// (at a cycle boundary, forcing phase zero, so the voltage is continuous at the switch),
-/// the shooting started from the line through the last two steps' orbits (where there are
-/// two); `on_step` is told of each step as it is done.
+/// the shooting started from the polynomial through the last [`PREDICTOR_POINTS`] steps'
+/// orbits (through as many as there are); `on_step` is told of each step as it is done.
 fn sweep_through(
     model: &StructuralModel,
     voltage_v: f64,
@@ -175,7 +175,7 @@ fn sweep_through(
 const PREDICTOR_POINTS: usize = 3;
 
 /// The state at frequency f of the polynomial through the (frequency, state) points (Lagrange;
-/// distinct frequencies), the first point's state where two frequencies coincide.
+/// distinct frequencies), the last point's state where two frequencies coincide.
 fn extrapolate(points: &[(f64, ModalState)], f: f64) -> ModalState {
     let mut y = ModalState::default();
     for (i, &(fi, yi)) in points.iter().enumerate() {

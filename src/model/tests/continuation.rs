@@ -737,8 +737,8 @@ fn folds_from_the_sweeps_are_the_continuations() {
 /// A start too far from its orbit for a warm start (here: twice the orbit's state) settles, by
 /// chunks of integration and the shooting retried, on the orbit that integrating from it all
 /// the way finds, to the steady-state tolerance; rest is the single run's, bit for bit. (What
-/// the chunks save is measured on whole maps, where most failed warm starts are near misses:
-/// 200 × 200 in 7.0 s with them, 7.9–8.6 s without.)
+/// the chunks save is measured on whole maps, where most failed warm starts are near misses,
+/// not on one start this far.)
 #[test]
 fn a_far_start_settles_where_integration_from_it_does() {
     let model = paper_model().with_drive_hz(40.0);

@@ -211,19 +211,9 @@ fn monodromy_period<M: DriveFamily>(
 /// The stable periodic orbit that the motion from `from` (at forcing phase zero) heads for, by
 /// Newton shooting from `guess` ((M − I) Δ = −(φ_T(y) − y), M the variational monodromy;
 /// Seydel 2010, §7.1; norm |y| = √(q² + (q̇/Ω)²)) — `from` itself, or a prediction of the
-/// orbit from the steps before it. After each Newton step the period from the new iterate is
-/// integrated and sampled as a time-integrated one is; its residual, through the same M, is a
-/// chord correction: below `tolerance` (relative) the iterate and its sampled period are the
-/// answer, otherwise the chord step is taken and checked the same way, or, where the chord
-/// steps contract by less than [`CHORD_CONTRACTION`], another Newton step. The first Newton
-/// step must be at most [`WARM_START_REACH`] of the iterate, each one smaller than the last,
-/// and no iterate farther than twice that from `from`. The orbit is returned when it lies
-/// within [`WARM_START_REACH`] of `from` (taken to be in its basin)
-/// and is asymptotically stable (both Floquet multipliers inside the unit circle; from a
-/// monodromy computed at the answer itself where the one at hand, a Newton step away, leaves
-/// the largest multiplier closer to 1 than that step). `None` otherwise — too far, no
-/// convergence, an unstable orbit, or an iterate where the integration diverges — so that
-/// the caller integrates in time instead.
+/// orbit from the steps before it — within [`WARM_START_REACH`] of `from`
+/// ([`warm_start_within`] tells the rules). `None` where it gives up, so that the caller
+/// integrates in time instead.
 pub fn warm_start_orbit<M: DriveFamily>(
     model: &M,
     from: ModalState,
@@ -244,9 +234,59 @@ pub fn warm_start_orbit<M: DriveFamily>(
     .map(WarmStart::found)
 }
 
-/// [`warm_start_orbit`] with the reach given: the largest first Newton correction, and the
-/// largest distance of the orbit from `from`, relative to the orbit (the iterates may stray to
-/// twice that); what it spent where it gave up.
+/// The rules of a warm start's [`Reach`] at one drive, about the motion's state `from`.
+struct Basin {
+    from: ModalState,
+    reach: Reach,
+    drive_rad_s: f64,
+}
+
+impl Basin {
+    fn norm(&self, q: f64, v: f64) -> f64 {
+        math::hypot(q, v / self.drive_rad_s)
+    }
+
+    /// |d| / |y|.
+    fn relative(&self, d: [f64; 2], y: ModalState) -> f64 {
+        self.norm(d[0], d[1]) / self.norm(y.q, y.q_dot)
+    }
+
+    /// The distance of `y` from `from`, relative to `y`.
+    fn distance(&self, y: ModalState) -> f64 {
+        self.relative([y.q - self.from.q, y.q_dot - self.from.q_dot], y)
+    }
+
+    /// An iterate farther than twice the reach is not on its way to an orbit within it (and
+    /// the periods of a runaway iterate are long to integrate).
+    fn may_hold(&self, y: ModalState) -> bool {
+        self.distance(y) <= 2.0 * self.reach.distance
+    }
+
+    /// The trajectory's last period against the linearisation `m` about the orbit estimate
+    /// `o` (always true where the reach asks for no such test).
+    fn follows(&self, m: &Matrix2, o: ModalState) -> bool {
+        self.reach.follows_from.is_none_or(|before| {
+            follows_the_linearisation(m, o, before, self.from, self.drive_rad_s)
+        })
+    }
+}
+
+/// [`warm_start_orbit`] with the reach given, and what it spent where it gave up.
+///
+/// After each Newton step the period from the new iterate is integrated and sampled as a
+/// time-integrated one is; its residual, through the same M, is a chord correction: below
+/// `tolerance` (relative) the iterate and its sampled period are the answer. Otherwise a chord
+/// step is taken and checked the same way where the correction is at most `CHORD_RATIO` of
+/// the step before it, else another Newton step; a Newton iterate that the quadratic
+/// constant of the first check puts more than `SKIP_CHECK` tolerances from the orbit goes
+/// on to the next Newton step unchecked. Given up: a first Newton step larger than the
+/// reach's distance, a Newton step not smaller than the last, an iterate beyond twice the
+/// reach, a trajectory that does not follow the linearisation where the reach asks for it,
+/// no convergence in `WARM_START_ITERATIONS`, an integration that diverges. The answer must
+/// lie within the reach of `from` (taken to be in its basin) and be asymptotically stable
+/// (both Floquet multipliers inside the unit circle; from a monodromy computed at the answer
+/// itself where the one at hand, a Newton step away, leaves the largest multiplier closer to 1
+/// than that step).
 pub fn warm_start_within<M: DriveFamily>(
     model: &M,
     from: ModalState,
@@ -256,19 +296,10 @@ pub fn warm_start_within<M: DriveFamily>(
     tolerance: f64,
     tolerances: Tolerances,
 ) -> Result<WarmStart> {
-    let w = model.drive_rad_s();
-    let norm = |q: f64, v: f64| math::hypot(q, v / w);
-    let relative = |d: [f64; 2], y: ModalState| norm(d[0], d[1]) / norm(y.q, y.q_dot);
-    // An iterate this far from `from` is not on its way to an orbit within reach of it (and
-    // the periods of a runaway iterate are long to integrate).
-    let within_reach = |y: ModalState| {
-        norm(y.q - from.q, y.q_dot - from.q_dot) <= 2.0 * reach.distance * norm(y.q, y.q_dot)
-    };
-    // The trajectory's last period against the linearisation M about the orbit estimate o.
-    let follows = |m: &Matrix2, o: ModalState| {
-        reach
-            .follows_from
-            .is_none_or(|before| follows_the_linearisation(m, o, before, from, w))
+    let basin = Basin {
+        from,
+        reach,
+        drive_rad_s: model.drive_rad_s(),
     };
     let add = |y: ModalState, d: [f64; 2]| ModalState {
         q: y.q + d[0],
@@ -291,18 +322,16 @@ pub fn warm_start_within<M: DriveFamily>(
             return Ok(gave_up(periods, stats));
         };
         y = add(y, delta);
-        let newton_step = relative(delta, y);
+        let newton_step = basin.relative(delta, y);
         let first = previous_newton_step.is_infinite();
         if !(newton_step.is_finite() && newton_step < previous_newton_step)
             || (first && newton_step > reach.distance)
-            || !follows(&map.monodromy, y)
-            || !within_reach(y)
+            || !basin.follows(&map.monodromy, y)
+            || !basin.may_hold(y)
         {
             return Ok(gave_up(periods, stats));
         }
         previous_newton_step = newton_step;
-        // Where the last check's quadratic constant says this iterate is still far from the
-        // orbit, the next Newton step rather than a sampled period that would not pass.
         if quadratic.is_some_and(|k| k * newton_step * newton_step > SKIP_CHECK * tolerance) {
             continue;
         }
@@ -319,92 +348,51 @@ pub fn warm_start_within<M: DriveFamily>(
             let Ok(chord) = solve2(&jacobian, neg(residual), "warm-start chord step") else {
                 return Ok(gave_up(periods, stats));
             };
-            let correction = relative(chord, y);
+            let correction = basin.relative(chord, y);
             if !correction.is_finite() {
                 return Ok(gave_up(periods, stats));
             }
             if correction < tolerance {
-                return accept(
-                    model,
-                    from,
-                    y,
-                    cycle,
+                if basin.distance(y) > reach.distance {
+                    return Ok(gave_up(periods, stats));
+                }
+                let monodromy = if 1.0 - largest_multiplier(&map.monodromy) <= newton_step {
+                    let here = monodromy_period(model, y, tolerances);
+                    let Some(here) = diverging_is_none(here)? else {
+                        return Ok(gave_up(periods, stats));
+                    };
+                    stats += here.stats;
+                    periods += 1;
+                    here.monodromy
+                } else {
+                    map.monodromy
+                };
+                if largest_multiplier(&monodromy) >= 1.0 || !basin.follows(&monodromy, y) {
+                    return Ok(gave_up(periods, stats));
+                }
+                return Ok(WarmStart::Found(WarmOrbit {
+                    start: y,
                     correction,
-                    &map,
-                    newton_step,
-                    reach,
                     periods,
+                    last_cycle: cycle,
+                    monodromy,
                     stats,
-                    tolerances,
-                );
+                }));
             }
             if check == 0 {
                 quadratic = Some(correction / (newton_step * newton_step));
             }
-            // A chord step contracts by about (its correction / the step before it) times a
-            // small factor; where that is not small, a fresh monodromy does better.
             if correction > CHORD_RATIO * step {
                 break;
             }
             step = correction;
             y = add(y, chord);
-            if !within_reach(y) {
+            if !basin.may_hold(y) {
                 return Ok(gave_up(periods, stats));
             }
         }
     }
     Ok(gave_up(periods, stats))
-}
-
-/// The converged iterate `y` with its sampled period, if it is the orbit the motion from
-/// `from` heads for: within reach, following the trajectory's linearisation where asked, and
-/// stable — its multipliers from the monodromy at hand, a Newton step away, or, where that
-/// leaves the largest closer to 1 than the step, from one computed at `y`.
-#[allow(clippy::too_many_arguments)]
-fn accept<M: DriveFamily>(
-    model: &M,
-    from: ModalState,
-    y: ModalState,
-    cycle: Vec<(f64, ModalState)>,
-    correction: f64,
-    map: &MonodromyPeriod,
-    newton_step: f64,
-    reach: Reach,
-    mut periods: usize,
-    mut stats: Stats,
-    tolerances: Tolerances,
-) -> Result<WarmStart> {
-    let w = model.drive_rad_s();
-    let norm = |q: f64, v: f64| math::hypot(q, v / w);
-    let distance = norm(y.q - from.q, y.q_dot - from.q_dot) / norm(y.q, y.q_dot);
-    if distance > reach.distance {
-        return Ok(gave_up(periods, stats));
-    }
-    let mut monodromy = map.monodromy;
-    let mut largest = largest_multiplier(&monodromy);
-    if 1.0 - largest <= newton_step {
-        let Some(here) = diverging_is_none(monodromy_period(model, y, tolerances))? else {
-            return Ok(gave_up(periods, stats));
-        };
-        stats += here.stats;
-        periods += 1;
-        monodromy = here.monodromy;
-        largest = largest_multiplier(&monodromy);
-    }
-    let follows = reach
-        .follows_from
-        .is_none_or(|before| follows_the_linearisation(&monodromy, y, before, from, w));
-    if largest >= 1.0 || !follows {
-        return Ok(gave_up(periods, stats));
-    }
-    Ok(WarmStart::Found(WarmOrbit {
-        start: y,
-        correction,
-        periods,
-        last_cycle: cycle,
-        monodromy,
-        stats,
-    }))
 }
 // ANCHOR_END: warm_start
 
@@ -461,6 +449,34 @@ fn diverging_is_none<T>(result: Result<T>) -> Result<Option<T>> {
 mod tests {
     use super::*;
     use crate::structure::fixtures::consistent_model;
+
+    /// A step that is the linear map about the orbit follows it however large it is; one whose
+    /// remainder is a fifth of the linear part does not.
+    #[test]
+    fn a_linear_step_follows_the_linearisation_and_a_bent_one_does_not() {
+        let m: Matrix2 = [[0.6, 0.01], [-2.0, 0.7]];
+        let orbit = ModalState {
+            q: 1e-3,
+            q_dot: 0.2,
+        };
+        let w = 250.0;
+        let before = ModalState {
+            q: 3e-3,
+            q_dot: -0.1,
+        };
+        let e = [before.q - orbit.q, before.q_dot - orbit.q_dot];
+        let linear = mat_vec(&m, e);
+        let after = ModalState {
+            q: orbit.q + linear[0],
+            q_dot: orbit.q_dot + linear[1],
+        };
+        assert!(follows_the_linearisation(&m, orbit, before, after, w));
+        let bent = ModalState {
+            q: orbit.q + 1.2 * linear[0],
+            q_dot: orbit.q_dot + 1.2 * linear[1],
+        };
+        assert!(!follows_the_linearisation(&m, orbit, before, bent, w));
+    }
 
     /// The monodromy alone takes the steps, and gives the numbers, of the full period map.
     #[test]
