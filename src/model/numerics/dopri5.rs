@@ -18,8 +18,9 @@ pub trait OdeState: Clone {
     /// `out = base + h Σ cᵢ kᵢ` (`base` = 0 when `None`), summed in the order given so that
     /// the result does not depend on how the stages are written out.
     fn combine_into(out: &mut Self, base: Option<&Self>, h: f64, terms: &[(f64, &Self)]);
-    /// RMS over the components of err / (absolute + relative · max(|y0|, |y1|)), rates with
-    /// `absolute · rate_scale`.
+    /// RMS over the components of err / (absolute + relative · size), rates with
+    /// `absolute · rate_scale`; the size is each component's max(|y0|, |y1|) for
+    /// [`ModalState`], the largest coordinate's (or rate's) for [`PhaseVector`].
     fn error_norm(err: &Self, y0: &Self, y1: &Self, tol: &Tolerances, rate_scale: f64) -> f64;
     /// The largest |coordinate| (for the divergence bound); NaN if any component is not finite.
     fn max_abs_coordinate(&self) -> f64;
@@ -105,19 +106,32 @@ impl OdeState for PhaseVector {
         }
     }
 
+    /// Norm-wise in each half: every coordinate's error is measured against the largest
+    /// coordinate of y0 and y1, every rate's against the largest rate. The coordinates
+    /// (modal amplitudes, link angles) add up to one deformation, and its accuracy is what
+    /// is wanted. Measured against its own size, a coordinate a hundred times smaller than
+    /// the leading one would be held to a hundred times tighter absolute error, which the
+    /// deformation does not resolve; in the N-mode model those are the small, stiff high
+    /// functions, and they would set the step.
     fn error_norm(err: &Self, y0: &Self, y1: &Self, tol: &Tolerances, rate_scale: f64) -> f64 {
         let n = err.0.len();
         let dof = n / 2;
-        let mut sum = 0.0;
-        for i in 0..n {
-            let atol = if i < dof {
-                tol.absolute
-            } else {
-                tol.absolute * rate_scale
-            };
-            let sc = atol + tol.relative * y0.0[i].abs().max(y1.0[i].abs());
-            sum += (err.0[i] / sc).powi(2);
-        }
+        let largest = |range: std::ops::Range<usize>| {
+            range
+                .map(|i| y0.0[i].abs().max(y1.0[i].abs()))
+                .fold(0.0, f64::max)
+        };
+        let coordinate_size = tol.absolute + tol.relative * largest(0..dof);
+        let rate_size = tol.absolute * rate_scale + tol.relative * largest(dof..n);
+        let sum: f64 = err
+            .0
+            .iter()
+            .enumerate()
+            .map(|(i, e)| {
+                let sc = if i < dof { coordinate_size } else { rate_size };
+                (e / sc).powi(2)
+            })
+            .sum();
         (sum / n.max(1) as f64).sqrt()
     }
 

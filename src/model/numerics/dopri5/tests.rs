@@ -84,6 +84,24 @@ fn both_states_take_the_same_steps() {
     assert_eq!((a.q, a.q_dot), (b.0[0], b.0[1]));
 }
 
+/// A phase vector's error is measured against its largest coordinate (or rate), not each
+/// component's own size: an error of 1e-9 in a coordinate a hundred times smaller than the
+/// leading one, at a relative tolerance of 1e-9, is one tolerance (RMS over four components:
+/// 1/2), not a hundred.
+#[test]
+fn a_phase_vector_is_measured_against_its_largest_coordinate() {
+    let tol = Tolerances {
+        relative: 1e-9,
+        absolute: 0.0,
+        divergence_bound: 10.0,
+    };
+    let y = PhaseVector(vec![1.0, 0.01, 3.0, 0.03]);
+    let error = |e: [f64; 4]| PhaseVector::error_norm(&PhaseVector(e.to_vec()), &y, &y, &tol, 1.0);
+    assert!((error([0.0, 1e-9, 0.0, 0.0]) - 0.5).abs() < 1e-12);
+    assert!((error([0.0, 0.0, 0.0, 3e-9]) - 0.5).abs() < 1e-12);
+    assert!((error([1e-9, 1e-9, 3e-9, 3e-9]) - 1.0).abs() < 1e-12);
+}
+
 /// The factor without `pow` is the formula's to 3e-6 over the whole range where it is not
 /// at a bound, and at the bounds beyond it.
 #[test]
