@@ -53,39 +53,61 @@ impl MultiModeSystem<'_> {
 
     /// [`Self::accelerations`] written into `out` (N values), without allocating: the
     /// products qⱼqₖ and q̇ⱼq̇ₖ are formed once, so that every tensor is read as contiguous
-    /// N × N blocks (the integrator's inner loop).
+    /// N × N blocks (the integrator's inner loop). Dispatched on N to [`Self::accelerations_of`]
+    /// compiled for that N (its loops unrolled, its buffers of that size; the same operations
+    /// in the same order, so the same bits).
     pub fn accelerations_into(&self, t: f64, q: &[f64], qd: &[f64], out: &mut [f64]) -> Result<()> {
-        const CAP: usize = MAX_MODES * MAX_MODES;
+        match self.model.coefficients.mode_count {
+            1 => self.accelerations_of::<1>(t, q, qd, out),
+            2 => self.accelerations_of::<2>(t, q, qd, out),
+            3 => self.accelerations_of::<3>(t, q, qd, out),
+            4 => self.accelerations_of::<4>(t, q, qd, out),
+            5 => self.accelerations_of::<5>(t, q, qd, out),
+            6 => self.accelerations_of::<6>(t, q, qd, out),
+            7 => self.accelerations_of::<7>(t, q, qd, out),
+            _ => self.accelerations_of::<MAX_MODES>(t, q, qd, out),
+        }
+    }
+
+    /// [`Self::accelerations_into`] for N = `N` functions (`N` = the model's mode count).
+    fn accelerations_of<const N: usize>(
+        &self,
+        t: f64,
+        q: &[f64],
+        qd: &[f64],
+        out: &mut [f64],
+    ) -> Result<()> {
         let c = &self.model.coefficients;
-        let n = c.mode_count;
-        let n2 = n * n;
+        debug_assert_eq!(c.mode_count, N);
+        let (q, qd) = (&q[..N], &qd[..N]);
+        let n2 = N * N;
         let f = self.voltage_at(t);
-        let (mut qq, mut vv) = ([0.0; CAP], [0.0; CAP]);
-        for b in 0..n {
-            for d in 0..n {
-                qq[b * n + d] = q[b] * q[d];
-                vv[b * n + d] = qd[b] * qd[d];
+        let (mut qq, mut vv) = ([[0.0; N]; N], [[0.0; N]; N]);
+        for b in 0..N {
+            for d in 0..N {
+                qq[b][d] = q[b] * q[d];
+                vv[b][d] = qd[b] * qd[d];
             }
         }
-        let (qq, vv) = (&qq[..n2], &vv[..n2]);
-        let mut matrix = [0.0; CAP];
-        matrix[..n2].copy_from_slice(&c.mass_kg);
-        for a in 0..n {
+        let (qq, vv) = (qq.as_flattened(), vv.as_flattened());
+        let mut matrix = [[0.0; N]; N];
+        matrix.as_flattened_mut().copy_from_slice(&c.mass_kg[..n2]);
+        for a in 0..N {
             let mut force = f * c.piezo_force_n_v[a] - self.damping_n_s_m[a] * qd[a];
-            force -= dot(&c.stiffness_n_m[a * n..(a + 1) * n], q);
+            force -= dot(&c.stiffness_n_m[a * N..(a + 1) * N], q);
             force += f * dot(&c.piezo_quadratic_n_v_m2[a * n2..(a + 1) * n2], qq);
-            for b in 0..n {
-                let block = (a * n + b) * n2;
+            for b in 0..N {
+                let block = (a * N + b) * n2;
                 // C_abde q_b q_d q_e.
                 let mut cubic = dot(&c.cubic_stiffness_n_m3[block..block + n2], qq);
                 if self.inertia_nonlinear {
                     // R_abde q_b (q_d q̈_e + q̇_d q̇_e).
                     let r = &c.inertia_kg_m2[block..block + n2];
                     cubic += dot(r, vv);
-                    let row = &mut matrix[a * n..(a + 1) * n];
-                    for d in 0..n {
+                    let row = &mut matrix[a];
+                    for d in 0..N {
                         let qbd = q[b] * q[d];
-                        for (m, r) in row.iter_mut().zip(&r[d * n..(d + 1) * n]) {
+                        for (m, r) in row.iter_mut().zip(&r[d * N..(d + 1) * N]) {
                             *m += r * qbd;
                         }
                     }
@@ -94,19 +116,19 @@ impl MultiModeSystem<'_> {
             }
             out[a] = force;
         }
-        if n == 1 {
-            out[0] /= matrix[0];
+        if N == 1 {
+            out[0] /= matrix[0][0];
             return Ok(());
         }
         if let Some(inverse) = &self.constant_mass_inverse {
-            let mut force = [0.0; MAX_MODES];
-            force[..n].copy_from_slice(&out[..n]);
-            for (a, acceleration) in out.iter_mut().enumerate().take(n) {
-                *acceleration = dot(&inverse[a * n..(a + 1) * n], &force[..n]);
+            let mut force = [0.0; N];
+            force.copy_from_slice(&out[..N]);
+            for (a, acceleration) in out.iter_mut().enumerate().take(N) {
+                *acceleration = dot(&inverse[a * N..(a + 1) * N], &force);
             }
             return Ok(());
         }
-        lu_solve_in_place(&mut matrix[..n2], n, out)
+        lu_solve_in_place(matrix.as_flattened_mut(), N, out)
     }
     // ANCHOR_END: multimode_rhs
 
