@@ -508,6 +508,39 @@ fn exact_frequency_response_has_no_hysteresis_at_the_paper_damping() {
     assert_eq!(model.mms_at(90.0, 2.0 * PI * 45.0).1.len(), 3);
 }
 
+/// At the figures' coarse steps (1.5 Hz at 120 V, M = 12, through each configuration's
+/// resonance) both sweeps give the one branch of the exact wing (up = down). Near the peak
+/// the orbit moves by more than Newton's reach between points; the predictor of the change
+/// of the linear orbit ([`ForcedChain::linear_orbit`]) carries each point of the nearly
+/// linear `consistent` to the next, so none needs plain periods (without it, three points
+/// of each sweep did). The hardening `paper` still loses the reach once, just past its peak
+/// going up, and settles back on the branch after plain periods.
+#[test]
+fn coarse_sweeps_through_resonance_follow_the_branch() {
+    for ((name, model), from) in configurations().into_iter().zip([32.0, 58.0]) {
+        let w = wing(&model, 12, 128);
+        let drives: Vec<f64> = (0..11).map(|i| from + 1.5 * i as f64).collect();
+        let down_drives: Vec<f64> = drives.iter().rev().copied().collect();
+        let up = w.frequency_response(120.0, &drives).unwrap();
+        let down = w.frequency_response(120.0, &down_drives).unwrap();
+        for (i, u) in up.iter().enumerate() {
+            let d = &down[drives.len() - 1 - i];
+            println!(
+                "{name} {:5.1} Hz: up {:7.3} down {:7.3} mm, attempts {} / {}",
+                u.drive_hz,
+                u.tip_first_harmonic_m * 1e3,
+                d.tip_first_harmonic_m * 1e3,
+                u.attempts,
+                d.attempts
+            );
+            if name == "consistent" {
+                assert!(!u.jumped() && !d.jumped(), "{name} at {} Hz", u.drive_hz);
+            }
+            assert!((u.tip_first_harmonic_m / d.tip_first_harmonic_m - 1.0).abs() < 1e-6);
+        }
+    }
+}
+
 /// Bad settings and unreachable requests are errors with their kinds.
 #[test]
 fn invalid_settings_are_errors() {

@@ -286,6 +286,15 @@ impl PeriodMap for ForcedChain<'_> {
         Subspace { basis, dual }
     }
 
+    /// The linear forced response at the cycle boundary: θ = Re X, θ̇ = −Ω Im X
+    /// ([`Self::linear_angles`]), the sweeps' predictor of the change from one point to the
+    /// next.
+    fn linear_orbit(&self) -> Option<Vec<f64>> {
+        let (re, im) = self.linear_angles().ok()?;
+        let rates = im.into_iter().map(|x| -self.drive_rad_s * x);
+        Some(re.into_iter().chain(rates).collect())
+    }
+
     fn period_map(&self, y: &[f64]) -> Result<Vec<f64>> {
         self.integrate_cycles(y, 1)
     }

@@ -5,6 +5,7 @@
 use crate::error::Result;
 use crate::numerics::linalg::lu_solve;
 use crate::numerics::math;
+use crate::structure::exact::dynamics::ForcedChain;
 use crate::structure::exact::response::ExactWing;
 
 /// The linear forced response of the chain in closed form.
@@ -26,29 +27,7 @@ impl ExactWing {
     /// The linear forced response of the link angles in closed form:
     /// (K − Ω²G + iΩαK) X = Γ V (w_k − w_{k+1}), θ(t) = Re(X e^{iΩt}); returns (Re X, Im X).
     pub fn linear_angles(&self, voltage_v: f64, drive_rad_s: f64) -> Result<(Vec<f64>, Vec<f64>)> {
-        let m = self.chain.links();
-        let k = self.chain.stiffness_matrix();
-        let g = self.chain.coupling_matrix();
-        let n = 2 * m;
-        // [[A, −B], [B, A]] [Xr; Xi] = [b; 0], A = K − Ω²G, B = ΩαK.
-        let mut a = vec![0.0; n * n];
-        for i in 0..m {
-            for j in 0..m {
-                let re = k[i * m + j] - drive_rad_s * drive_rad_s * g[i * m + j];
-                let im = drive_rad_s * self.stiffness_damping_s * k[i * m + j];
-                a[i * n + j] = re;
-                a[i * n + m + j] = -im;
-                a[(m + i) * n + j] = im;
-                a[(m + i) * n + m + j] = re;
-            }
-        }
-        let mut b = vec![0.0; n];
-        for (bi, tau) in b.iter_mut().zip(&self.chain.piezo_torque_per_volt) {
-            *bi = voltage_v * tau;
-        }
-        let mut x = lu_solve(&a, n, &b)?;
-        let imaginary = x.split_off(m);
-        Ok((x, imaginary))
+        self.forced(voltage_v, drive_rad_s).linear_angles()
     }
 
     /// The linear forced response of the tip in closed form, y_tip = Σ hᵢ Xᵢ (the small-angle
@@ -76,4 +55,34 @@ impl ExactWing {
             .collect())
     }
     // ANCHOR_END: chain_linear
+}
+
+impl ForcedChain<'_> {
+    /// [`ExactWing::linear_angles`] of this chain, voltage and drive: the real form
+    /// [[A, −B], [B, A]] [Re X; Im X] = [b; 0] with A = K − Ω²G, B = ΩαK, b = Γ V (w_k − w_{k+1}),
+    /// solved densely (2M unknowns).
+    pub fn linear_angles(&self) -> Result<(Vec<f64>, Vec<f64>)> {
+        let m = self.chain.links();
+        let k = self.chain.stiffness_matrix();
+        let g = self.chain.coupling_matrix();
+        let (w, n) = (self.drive_rad_s, 2 * m);
+        let mut a = vec![0.0; n * n];
+        for i in 0..m {
+            for j in 0..m {
+                let re = k[i * m + j] - w * w * g[i * m + j];
+                let im = w * self.stiffness_damping_s * k[i * m + j];
+                a[i * n + j] = re;
+                a[i * n + m + j] = -im;
+                a[(m + i) * n + j] = im;
+                a[(m + i) * n + m + j] = re;
+            }
+        }
+        let mut b = vec![0.0; n];
+        for (bi, tau) in b.iter_mut().zip(&self.chain.piezo_torque_per_volt) {
+            *bi = self.voltage_v * tau;
+        }
+        let mut x = lu_solve(&a, n, &b)?;
+        let imaginary = x.split_off(m);
+        Ok((x, imaginary))
+    }
 }
