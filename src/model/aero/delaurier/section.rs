@@ -269,7 +269,9 @@ impl SectionFlow {
         self
     }
 
-    /// The section forces for one instant of the motion (see [`section_forces`]).
+    /// The section forces for one instant of the motion (see [`section_forces`]). Always
+    /// inlined: a cycle average reads five of its fields, and the rest are then not computed.
+    #[inline(always)]
     pub fn forces(&self, m: &SectionMotion) -> Result<SectionForces> {
         m.check_finite()?;
         let constants = &self.constants;
