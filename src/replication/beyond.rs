@@ -14,14 +14,17 @@ use piezowing_model::structure::continuation::{
     frequency_response, ContinuationSettings, FrequencyResponse,
 };
 use piezowing_model::structure::exact::{
-    calibrate_exact_damping, link_convergence, ExactCalibration, ExactFrequencyPoint,
-    ExactResponse, ExactSettings, ExactWing, LinkConvergence,
+    calibrate_exact_damping, link_rung, ExactCalibration, ExactFrequencyPoint, ExactResponse,
+    ExactSettings, ExactWing, LinkConvergence,
 };
 use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::multimode::{
     FrequencyPoint, ModalConvergence, MultiModeModel, SingleModeTruncation, DEFAULT_BASIS,
 };
+use piezowing_model::structure::section::SectionModel;
 use piezowing_model::structure::sweep::{frequency_sweep, Sweep, SweepSettings};
+
+use rayon::prelude::*;
 
 use crate::inputs::figures::BeyondSettings;
 use crate::resolve::ResolvedVariant;
@@ -149,30 +152,54 @@ pub fn exact_calibrated(
     voltages_v: &[f64],
 ) -> Result<ExactCalibrated> {
     let calibration = calibrate_exact_damping(wing, target, drive_hz, bracket)?;
-    let fitted = wing.with_damping(calibration.damping_ratio)?;
-    let at_voltages = voltages_v
-        .iter()
-        .map(|&v| {
-            let response = if v == target.voltage_v {
-                calibration.response.clone()
-            } else {
-                fitted.steady_state(v, drive_hz).map_err(|e| {
-                    e.context(format!(
-                        "the exact wing at its calibrated damping, {v} V, {drive_hz} Hz"
-                    ))
-                })?
-            };
-            Ok((v, response))
-        })
-        .collect::<Result<_>>()?;
+    let zeta = calibration.damping_ratio;
+    let fitted = wing.with_damping(zeta)?;
     let top = voltages_v.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    let convergence = exact_convergence(
-        &model.with_damping(calibration.damping_ratio),
-        wing.chain.links(),
-        top,
-        drive_hz,
-    )
-    .map_err(|e| e.context("the convergence of the calibrated exact wing"))?;
+    let ladder = link_ladder(wing.chain.links());
+    // The finest rung is the fitted wing itself when it has the ladder's settings: its steady
+    // state from rest at the top voltage is then the `at_voltages` entry at that index, not
+    // computed twice.
+    let finest = ladder[ladder.len() - 1];
+    let known_finest = (fitted.settings == ladder_settings(finest))
+        .then(|| voltages_v.iter().position(|&v| v == top))
+        .flatten();
+    let (at_voltages, coarse) = rayon::join(
+        || {
+            voltages_v
+                .par_iter()
+                .map(|&v| {
+                    let response = if v == target.voltage_v {
+                        calibration.response.clone()
+                    } else {
+                        fitted.steady_state(v, drive_hz).map_err(|e| {
+                            e.context(format!(
+                                "the exact wing at its calibrated damping, {v} V, {drive_hz} Hz"
+                            ))
+                        })?
+                    };
+                    Ok((v, response))
+                })
+                .collect::<Result<Vec<_>>>()
+        },
+        || {
+            let rungs = match known_finest {
+                Some(_) => &ladder[..ladder.len() - 1],
+                None => &ladder[..],
+            };
+            ladder_rungs(&model.sections, zeta, rungs, top, drive_hz)
+        },
+    );
+    let (at_voltages, mut rungs) = (at_voltages?, coarse?);
+    if let Some(i) = known_finest {
+        let r = &at_voltages[i].1;
+        rungs.push((
+            fitted.chain.links(),
+            r.tip_first_harmonic_m,
+            r.attractor.total_periods(),
+        ));
+    }
+    let convergence = LinkConvergence::from_rungs(&rungs)
+        .map_err(|e| e.context("the convergence of the calibrated exact wing"))?;
     Ok(ExactCalibrated {
         calibration,
         at_voltages,
@@ -184,25 +211,62 @@ pub fn exact_calibrated(
 /// limit from the two finest (the error falls as M⁻²): the model's [`LinkConvergence`].
 pub type Convergence = LinkConvergence;
 
+/// The ladder of the convergence checks: links/4, links/2, links (at least 4 links each), so
+/// that the `exact_discretisation` verdict is that of the configured chain.
+fn link_ladder(links: usize) -> Vec<usize> {
+    let mut ladder = vec![(links / 4).max(4), (links / 2).max(4), links.max(4)];
+    ladder.dedup();
+    ladder
+}
+
+/// The settings of a rung of [`link_ladder`] (the exact wing's defaults but the links).
+fn ladder_settings(links: usize) -> ExactSettings {
+    ExactSettings {
+        links,
+        ..ExactSettings::default()
+    }
+}
+
+/// The rungs of a ladder ([`link_rung`]: each chain's steady state from rest at one voltage
+/// and drive), computed in parallel, in the ladder's order.
+fn ladder_rungs(
+    sections: &SectionModel,
+    damping_ratio: f64,
+    ladder: &[usize],
+    voltage_v: f64,
+    drive_hz: f64,
+) -> Result<Vec<(usize, f64, usize)>> {
+    ladder
+        .par_iter()
+        .map(|&links| {
+            link_rung(
+                sections,
+                damping_ratio,
+                ladder_settings(links),
+                links,
+                voltage_v,
+                drive_hz,
+            )
+        })
+        .collect()
+}
+
 /// The exact wing's convergence in the number of links at one voltage and drive, on the
-/// ladder links/4, links/2, links (at least 4 links each): the `exact_discretisation` verdict
-/// is then that of the configured chain.
+/// ladder links/4, links/2, links ([`link_ladder`], its rungs in parallel).
 pub fn exact_convergence(
     model: &StructuralModel,
     links: usize,
     voltage_v: f64,
     drive_hz: f64,
 ) -> Result<Convergence> {
-    let mut ladder = vec![(links / 4).max(4), (links / 2).max(4), links.max(4)];
-    ladder.dedup();
-    link_convergence(
+    let rungs = ladder_rungs(
         &model.sections,
         model.damping_ratio,
-        ExactSettings::default(),
-        &ladder,
+        &link_ladder(links),
         voltage_v,
         drive_hz,
-    )
+    )?;
+    LinkConvergence::from_rungs(&rungs)
 }
 
 /// A frequency response swept up and down over a window.

@@ -82,23 +82,66 @@ pub fn link_convergence(
             "must hold at least two ascending link counts",
         ));
     }
-    let mut by_links = Vec::with_capacity(ladder.len());
-    let mut periods = Vec::with_capacity(ladder.len());
-    for &links in ladder {
-        let wing = ExactWing::new(sections, damping_ratio, ExactSettings { links, ..settings })?;
-        let r = wing
-            .steady_state(voltage_v, drive_hz)
-            .map_err(|e| e.context(format!("the exact wing with {links} links")))?;
-        by_links.push((wing.chain.links(), r.tip_first_harmonic_m));
-        periods.push(r.attractor.total_periods());
+    let rungs = ladder
+        .iter()
+        .map(|&links| {
+            link_rung(
+                sections,
+                damping_ratio,
+                settings,
+                links,
+                voltage_v,
+                drive_hz,
+            )
+        })
+        .collect::<Result<Vec<_>>>()?;
+    LinkConvergence::from_rungs(&rungs)
+}
+
+/// One rung of [`link_convergence`]: the steady state from rest of the chain of about `links`
+/// links: (links M as built, tip first-harmonic amplitude (m), period maps integrated). A
+/// failed steady state is an error naming the link count.
+pub fn link_rung(
+    sections: &SectionModel,
+    damping_ratio: f64,
+    settings: ExactSettings,
+    links: usize,
+    voltage_v: f64,
+    drive_hz: f64,
+) -> Result<(usize, f64, usize)> {
+    let wing = ExactWing::new(sections, damping_ratio, ExactSettings { links, ..settings })?;
+    let r = wing
+        .steady_state(voltage_v, drive_hz)
+        .map_err(|e| e.context(format!("the exact wing with {links} links")))?;
+    Ok((
+        wing.chain.links(),
+        r.tip_first_harmonic_m,
+        r.attractor.total_periods(),
+    ))
+}
+
+impl LinkConvergence {
+    /// The convergence of rungs computed elsewhere (in parallel, say, or the finest taken
+    /// from a steady state already at hand): (links M as built, tip first-harmonic amplitude
+    /// (m), period maps integrated) for each, ascending in M, at least two; the Richardson
+    /// limit of the two finest (order 2, see the module documentation).
+    pub fn from_rungs(rungs: &[(usize, f64, usize)]) -> Result<Self> {
+        if rungs.len() < 2 || rungs.windows(2).any(|w| w[1].0 <= w[0].0) {
+            return Err(Error::invalid(
+                "link ladder",
+                format!("{:?}", rungs.iter().map(|r| r.0).collect::<Vec<_>>()),
+                "must hold at least two ascending link counts",
+            ));
+        }
+        let by_links: Vec<(usize, f64)> = rungs.iter().map(|&(m, a, _)| (m, a)).collect();
+        let n = by_links.len();
+        let ((coarse_links, coarse), (fine_links, fine)) = (by_links[n - 2], by_links[n - 1]);
+        let ratio = fine_links as f64 / coarse_links as f64;
+        let richardson_m = fine + (fine - coarse) / (ratio * ratio - 1.0);
+        Ok(Self {
+            by_links,
+            richardson_m,
+            periods: rungs.iter().map(|r| r.2).collect(),
+        })
     }
-    let n = by_links.len();
-    let ((coarse_links, coarse), (fine_links, fine)) = (by_links[n - 2], by_links[n - 1]);
-    let ratio = fine_links as f64 / coarse_links as f64;
-    let richardson_m = fine + (fine - coarse) / (ratio * ratio - 1.0);
-    Ok(LinkConvergence {
-        by_links,
-        richardson_m,
-        periods,
-    })
 }

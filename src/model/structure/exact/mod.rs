@@ -30,7 +30,7 @@ pub mod response;
 pub use backbone::PhaseResonance;
 pub use calibrate::{calibrate_exact_damping, ExactCalibration};
 pub use chain::{ChainModes, LinkChain};
-pub use convergence::{link_convergence, LinkConvergence};
+pub use convergence::{link_convergence, link_rung, LinkConvergence};
 pub use dynamics::{ForcedChain, StageSolver};
 pub use linear::LinearTipResponse;
 pub use response::{
