@@ -13,7 +13,7 @@ PIEZOWING := $(TARGET_DIR)/release/piezowing
 # compiled once.
 BUILD := $(CARGO) build --release --bin piezowing
 
-.PHONY: all figures build test test-rust check-outputs bench lint fmt timings stress
+.PHONY: all figures build test test-rust check-outputs check-measurements bench lint fmt timings stress
 
 all: figures
 
@@ -40,7 +40,11 @@ check-outputs: figures
 	  git --no-pager diff --stat -- data figures book/src/generated book/src/explorer; exit 1; \
 	else echo "check-outputs: data/, figures/, book/src/generated/ and book/src/explorer/ are fresh"; fi
 
-test: test-rust check-outputs book
+# The book's measurement pages (timings, benchmarks) must have measured the current sources.
+check-measurements:
+	@python3 scripts/measured.py check book/src/generated/timings.md book/src/generated/benchmarks.md
+
+test: test-rust check-outputs check-measurements book
 	@echo "make test: all checks passed"
 
 bench:
@@ -61,7 +65,8 @@ include book/explorer.mk
 .PHONY: bench-report
 bench-report:
 	$(CARGO) bench --bench core
-	@{ echo "Criterion, \`cargo bench --bench core\` ($$(nproc) cores):"; echo; \
+	@{ python3 scripts/measured.py stamp benchmarks; echo; \
+	  echo "Criterion, \`cargo bench --bench core\` ($$(nproc) cores):"; echo; \
 	  python3 bench/summarize.py --only eq11_rhs,dopri_step,mms_response_90v,delaurier_cycle_average_n256,steady_state_41hz_90v,delaurier_theta_a_sweep_151,continuation_20_80hz_120v,modes4_steady_41hz_120v,modes4_response_58_74hz_120v,exact_steady_64_links_120v,map_row_200_cells_120v; \
 	  echo; if python3 -c "import scipy" 2>/dev/null; then \
 	    echo "SciPy comparison, \`python3 bench/scipy_dop853.py\`:"; echo; \

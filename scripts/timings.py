@@ -1,19 +1,20 @@
 #!/usr/bin/env python3
 """Measure how long the replication takes and write the book's fragment of it.
 
-`make timings` runs this after a release build: the whole `piezowing figures` run (best of
---repeat runs, into a temporary folder, so the checkout is not touched), each registry entry on
-its own (`piezowing figures --only NAME`), the response maps of issue 17's acceptance (a 200 x
+`make timings` runs this after a release build: the whole `piezowing figures` run (the median
+of --repeat runs, 5 by default, into a temporary folder, so the checkout is not touched), each
+registry entry on its own (`piezowing figures --only NAME`), the response maps of issue 17's acceptance (a 200 x
 200 map of the cubic single mode and a 20 x 20 map of the exact wing, both sweep directions and
 the verdict per cell; wall-clock and CPU time), with --with-sensitivity the committed consistent
 sensitivity study (the command recorded in data/sensitivity.toml, into a temporary folder; wall
 and CPU time, per row), and, with --with-tests, one run of the Rust test suite. The numbers are
 measurements of the machine that ran it (its core count is printed), so
 the fragment is committed by hand after a deliberate rerun, like the benchmarks; `make test`
-never rewrites it.
+never rewrites it, but fails when the sources it measured have changed since (the stamp of
+scripts/measured.py at its top).
 
 Usage: timings.py --bin target/release/piezowing --out book/src/generated/timings.md
-                  [--repeat 3] [--with-sensitivity] [--with-tests]
+                  [--repeat 5] [--with-sensitivity] [--with-tests]
 """
 
 import argparse
@@ -23,6 +24,7 @@ import re
 import resource
 import shlex
 import subprocess
+import statistics
 import sys
 import tempfile
 import time
@@ -33,6 +35,11 @@ def timed(cmd, cwd=None):
     start = time.monotonic()
     subprocess.run(cmd, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
     return time.monotonic() - start
+
+
+def median_run(runs):
+    """The run of median wall-clock time among (wall, cpu) runs."""
+    return sorted(runs, key=lambda t: t[0])[len(runs) // 2]
 
 
 def timed_cpu(cmd):
@@ -47,7 +54,7 @@ def timed_cpu(cmd):
 # the `paper` configuration), with the grid and model form of each.
 MAPS = [
     ("200 x 200, cubic single mode", ["--frequencies", "200", "--voltages", "200"]),
-    ("20 x 20, exact wing (32 links)", ["--frequencies", "20", "--voltages", "20", "--model", "exact"]),
+    ("20 x 20, exact wing (`--model exact`, its default links)", ["--frequencies", "20", "--voltages", "20", "--model", "exact"]),
 ]
 
 
@@ -95,7 +102,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--bin", required=True)
     ap.add_argument("--out", required=True)
-    ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--with-sensitivity", action="store_true")
     ap.add_argument("--sidecar", default="data/sensitivity.toml")
     ap.add_argument("--with-tests", action="store_true")
@@ -103,34 +110,39 @@ def main():
     listing = subprocess.run([args.bin, "figures", "--list"], check=True, capture_output=True, text=True).stdout
     entries = [line.split()[0] for line in listing.splitlines() if line.strip()]
     with tempfile.TemporaryDirectory(prefix="piezowing-timings-") as tmp:
-        whole = min(timed([args.bin, "figures", "--out", tmp]) for _ in range(args.repeat))
+        whole = statistics.median(timed([args.bin, "figures", "--out", tmp]) for _ in range(args.repeat))
         # The paper's outputs (Figs. 6-15, the frequency responses, the headline report with
         # its searches, ablation and register): the layered-core issue's budget of 1.0 s.
         paper = [e for e in entries if re.fullmatch(r"fig\d\d|freq_response_\w+|headline", e)]
         only = [a for e in paper for a in ("--only", e)]
-        paper_time = min(timed([args.bin, "figures", *only, "--out", tmp]) for _ in range(args.repeat))
-        each = [(e, min(timed([args.bin, "figures", "--only", e, "--out", tmp]) for _ in range(args.repeat)))
+        paper_time = statistics.median(timed([args.bin, "figures", *only, "--out", tmp])
+                                       for _ in range(args.repeat))
+        each = [(e, statistics.median(timed([args.bin, "figures", "--only", e, "--out", tmp])
+                                      for _ in range(args.repeat)))
                 for e in entries]
-        maps = [(name, min((timed_cpu([args.bin, "map", *flags, "--out", tmp])
-                            for _ in range(args.repeat)), key=lambda t: t[0]))
+        maps = [(name, median_run([timed_cpu([args.bin, "map", *flags, "--out", tmp])
+                                   for _ in range(args.repeat)]))
                 for name, flags in MAPS]
         study = sensitivity_line(args.bin, args.sidecar, tmp) if args.with_sensitivity else None
         exact_study = exact_study_line(args.bin, tmp) if args.with_sensitivity else None
     cores = os.cpu_count() or 1
-    lines = [f"- Computing every figure, data file and fragment (`piezowing figures`, once built): "
-             f"{whole:.1f} s on {cores} cores (best of {args.repeat}).",
+    stamp = subprocess.run([sys.executable, os.path.join(os.path.dirname(os.path.abspath(__file__)), "measured.py"),
+                            "stamp", "timings"], check=True, capture_output=True, text=True).stdout.strip()
+    lines = [stamp, "",
+             f"- Computing every figure, data file and fragment (`piezowing figures`, once built): "
+             f"{whole:.1f} s on {cores} cores (median of {args.repeat} runs).",
              f"- The paper's outputs alone ({len(paper)} entries: Figs. 6-15, the frequency responses and "
              f"the headline report with its searches, ablation and register), in one run: "
              f"{paper_time:.2f} s; the rest is beyond the paper (continuation, N modes, the exact wing, "
              "the validity maps, the claims figure, the explorer's data).",
-             "- Each output alone (it then resolves the inputs it needs itself, so the times overlap "
-             "and add up to more than the whole run):", ""]
+             "- Each output alone (median of the runs; it then resolves the inputs it needs itself, so "
+             "the times overlap and add up to more than the whole run):", ""]
     lines.append("| registry entry | time (s) |")
     lines.append("|---|---:|")
     lines.extend(f"| `{e}` | {t:.2f} |" for e, t in each)
     lines.append("")
     lines.append("- Response maps (`piezowing map`, 30-60 Hz x 30-150 V, `paper`, both sweep directions "
-                 "and the verdict of every cell; best of the runs by wall-clock time):")
+                 "and the verdict of every cell; the run of median wall-clock time):")
     lines.append("")
     lines.append("| map | wall-clock (s) | CPU, user + sys (s) |")
     lines.append("|---|---:|---:|")
