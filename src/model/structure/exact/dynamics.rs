@@ -17,6 +17,7 @@
 //! dissipation function and stiffness-proportional damping: R. W. Clough, J. Penzien,
 //! Dynamics of Structures, 2nd ed., McGraw-Hill 1993, §12-5.
 
+use std::cell::RefCell;
 use std::f64::consts::PI;
 
 use crate::error::Result;
@@ -56,6 +57,19 @@ pub struct ForcedChain<'a> {
     pub stage_solver: StageSolver,
     /// Link-angle shapes of the Newton subspace (the first linear modes, xᵀ G x = 1).
     pub newton_shapes: &'a [Vec<f64>],
+    /// Buffers of the stage residual, kept between calls: it runs a few times per stage, and
+    /// allocating its five vectors each time was a tenth of its cost.
+    pub scratch: RefCell<ChainScratch>,
+}
+
+/// The buffers of [`ForcedChain`]'s residual (their contents are never read across calls).
+#[derive(Debug, Clone, Default)]
+pub struct ChainScratch {
+    trig: Vec<(f64, f64)>,
+    force: Vec<f64>,
+    squared: Vec<f64>,
+    centripetal: Vec<f64>,
+    damping: Vec<f64>,
 }
 
 impl ForcedChain<'_> {
@@ -158,16 +172,27 @@ impl MechanicalSystem for ForcedChain<'_> {
     /// Γ V(t)(w_k − w_{k+1}) − (Kθ)_k − α(Kθ̇)_k − Σ_l G_kl sin(θ_k − θ_l) θ̇_l².
     fn force(&self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
         let trig: Vec<(f64, f64)> = q.iter().map(|&t| math::sin_cos(t)).collect();
-        self.force_with(&trig, t, q, v, out);
+        let mut buffers = [vec![], vec![], vec![]];
+        let [a, b, c] = &mut buffers;
+        self.force_with(&trig, t, q, v, out, [a, b, c]);
     }
 
     /// M(θ)a − g with the sines and cosines of θ computed once for both.
     fn residual(&self, t: f64, q: &[f64], v: &[f64], a: &[f64], out: &mut [f64]) {
-        let trig: Vec<(f64, f64)> = q.iter().map(|&t| math::sin_cos(t)).collect();
-        let mut g = vec![0.0; q.len()];
-        self.force_with(&trig, t, q, v, &mut g);
-        self.chain.rotated_coupling_times(&trig, a, false, out);
-        for (o, gi) in out.iter_mut().zip(&g) {
+        let mut scratch = self.scratch.borrow_mut();
+        let ChainScratch {
+            trig,
+            force,
+            squared,
+            centripetal,
+            damping,
+        } = &mut *scratch;
+        trig.clear();
+        trig.extend(q.iter().map(|&t| math::sin_cos(t)));
+        force.resize(q.len(), 0.0);
+        self.force_with(trig, t, q, v, force, [squared, centripetal, damping]);
+        self.chain.rotated_coupling_times(trig, a, false, out);
+        for (o, gi) in out.iter_mut().zip(force.iter()) {
             *o -= gi;
         }
     }
@@ -224,15 +249,25 @@ impl MechanicalSystem for ForcedChain<'_> {
 // ANCHOR_END: chain_lagrange
 
 impl ForcedChain<'_> {
-    /// The generalised forces g of [`MechanicalSystem::force`] given (sin θ, cos θ).
-    fn force_with(&self, trig: &[(f64, f64)], t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
+    /// The generalised forces g of [`MechanicalSystem::force`] given (sin θ, cos θ), with three
+    /// buffers (their contents are overwritten).
+    fn force_with(
+        &self,
+        trig: &[(f64, f64)],
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+        [squared, centripetal, kv]: [&mut Vec<f64>; 3],
+    ) {
         let m = q.len();
-        let squared: Vec<f64> = v.iter().map(|x| x * x).collect();
-        let mut centripetal = vec![0.0; m];
+        squared.clear();
+        squared.extend(v.iter().map(|x| x * x));
+        centripetal.resize(m, 0.0);
         self.chain
-            .rotated_coupling_times(trig, &squared, true, &mut centripetal);
-        let mut kv = vec![0.0; m];
-        self.chain.stiffness_times(v, &mut kv);
+            .rotated_coupling_times(trig, squared, true, centripetal);
+        kv.resize(m, 0.0);
+        self.chain.stiffness_times(v, kv);
         self.chain.stiffness_times(q, out);
         let f = self.voltage_at(t);
         for k in 0..m {

@@ -288,6 +288,7 @@ impl ExactWing {
             sdirk: self.settings.sdirk,
             stage_solver: self.settings.stage_solver,
             newton_shapes: &self.newton_shapes,
+            scratch: Default::default(),
         }
     }
 
