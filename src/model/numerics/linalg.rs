@@ -96,7 +96,9 @@ pub fn lu_solve(a: &[f64], n: usize, b: &[f64]) -> Result<Vec<f64>> {
 
 /// [`lu_solve`] in the caller's buffers (no allocation, for right-hand sides evaluated in
 /// an integrator's inner loop): `m` (row-major n×n) is overwritten by its elimination, `x`
-/// holds b on entry and the solution on return.
+/// holds b on entry and the solution on return. Inlined, so that a caller with a constant n
+/// (the N-mode accelerations) gets it compiled for that n.
+#[inline(always)]
 pub fn lu_solve_in_place(m: &mut [f64], n: usize, x: &mut [f64]) -> Result<()> {
     let m = &mut m[..n * n];
     let x = &mut x[..n];
