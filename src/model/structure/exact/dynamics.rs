@@ -57,8 +57,8 @@ pub struct ForcedChain<'a> {
     pub stage_solver: StageSolver,
     /// Link-angle shapes of the Newton subspace (the first linear modes, xᵀ G x = 1).
     pub newton_shapes: &'a [Vec<f64>],
-    /// Buffers of the stage residual, kept between calls: it runs a few times per stage, and
-    /// allocating its five vectors each time was a tenth of its cost.
+    /// Buffers of the stage residual, kept between calls so that it allocates nothing (it
+    /// runs several times per SDIRK stage).
     pub scratch: RefCell<ChainScratch>,
 }
 
@@ -321,13 +321,10 @@ impl PeriodMap for ForcedChain<'_> {
         Subspace { basis, dual }
     }
 
-    /// The linear forced response at the cycle boundary: θ = Re X, θ̇ = −Ω Im X
-    /// ([`Self::linear_angles`]), the sweeps' predictor of the change from one point to the
-    /// next.
+    /// The linear forced response at the cycle boundary ([`Self::linear_orbit_state`]), the
+    /// sweeps' predictor of the change from one point to the next.
     fn linear_orbit(&self) -> Option<Vec<f64>> {
-        let (re, im) = self.linear_angles().ok()?;
-        let rates = im.into_iter().map(|x| -self.drive_rad_s * x);
-        Some(re.into_iter().chain(rates).collect())
+        self.linear_orbit_state().ok()
     }
 
     fn period_map(&self, y: &[f64]) -> Result<Vec<f64>> {

@@ -48,13 +48,8 @@ impl ExactWing {
     /// The state (θ, θ̇) at a cycle boundary of the linear forced response: θ(0) = Re X,
     /// θ̇(0) = −Ω Im X. A start for Newton shooting near the linear regime.
     pub fn linear_orbit_state(&self, voltage_v: f64, drive_rad_s: f64) -> Result<Vec<f64>> {
-        let (re, im) = self.linear_angles(voltage_v, drive_rad_s)?;
-        Ok(re
-            .into_iter()
-            .chain(im.into_iter().map(|x| -drive_rad_s * x))
-            .collect())
+        self.forced(voltage_v, drive_rad_s).linear_orbit_state()
     }
-    // ANCHOR_END: chain_linear
 }
 
 impl ForcedChain<'_> {
@@ -85,4 +80,13 @@ impl ForcedChain<'_> {
         let imaginary = x.split_off(m);
         Ok((x, imaginary))
     }
+
+    /// [`ExactWing::linear_orbit_state`] of this chain, voltage and drive: θ(0) = Re X,
+    /// θ̇(0) = −Ω Im X.
+    pub fn linear_orbit_state(&self) -> Result<Vec<f64>> {
+        let (re, im) = self.linear_angles()?;
+        let rates = im.into_iter().map(|x| -self.drive_rad_s * x);
+        Ok(re.into_iter().chain(rates).collect())
+    }
 }
+// ANCHOR_END: chain_linear
