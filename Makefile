@@ -40,9 +40,11 @@ check-outputs: figures
 	  git --no-pager diff --stat -- data figures book/src/generated book/src/explorer; exit 1; \
 	else echo "check-outputs: data/, figures/, book/src/generated/ and book/src/explorer/ are fresh"; fi
 
-# The book's measurement pages (timings, benchmarks) must have measured the current sources.
+# The book's measurement pages (timings, benchmarks, the first build) must have measured the
+# current sources.
 check-measurements:
-	@python3 scripts/measured.py check book/src/generated/timings.md book/src/generated/benchmarks.md
+	@python3 scripts/measured.py check book/src/generated/timings.md book/src/generated/benchmarks.md \
+	  book/src/generated/build_timings.md
 
 test: test-rust check-outputs check-measurements book
 	@echo "make test: all checks passed"
@@ -76,6 +78,12 @@ bench-report:
 	  else echo "SciPy is not installed here: \`pip install scipy\`, then \`make bench-report\`."; fi; \
 	} > book/src/generated/benchmarks.md
 	@cat book/src/generated/benchmarks.md
+
+# Where a first build's time goes (cargo's --timings into an empty target folder; minutes), into
+# the book's performance chapter.
+.PHONY: build-timings
+build-timings:
+	@python3 scripts/build-timings.py --out book/src/generated/build_timings.md
 
 # Each output's compute time, the whole run and the committed consistent sensitivity study
 # (as data/sensitivity.toml records it; minutes on 2 cores), into the book's performance chapter.

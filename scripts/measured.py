@@ -1,13 +1,13 @@
 #!/usr/bin/env python3
 """Which sources a measurement page of the book measured, and whether they are still the ones.
 
-A measurement (the timings of `make timings`, the benchmarks of `make bench-report`) is of the
-code as it was when it ran. Its page carries a stamp: the date, the commit and a fingerprint of
+A measurement (the timings of `make timings`, the benchmarks of `make bench-report`, the first
+build of `make build-timings`) is of the code as it was when it ran. Its page carries a stamp: the date, the commit and a fingerprint of
 the files that decide the numbers. `make test` checks every stamp against the sources as they
-are now, and fails on a page older than the code it measures: rerun `make timings` or
-`make bench-report` (on a quiet machine) and commit the page.
+are now, and fails on a page older than the code it measures: rerun the make target it names
+(on a quiet machine) and commit the page.
 
-  measured.py stamp KIND          print the stamp of KIND (timings, benchmarks) for the page
+  measured.py stamp KIND          print the stamp of KIND (timings, benchmarks, build) for the page
   measured.py check PAGE [PAGE]   exit 1 if a page's stamp is missing or no longer matches
 
 The fingerprint is a SHA-256 over the path and content of every file under KIND's paths that
@@ -30,7 +30,12 @@ ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PATHS = {
     "timings": ["src", "Cargo.toml", "Cargo.lock", "data/params", "scripts/timings.py"],
     "benchmarks": ["src/model", "benches", "bench", "Cargo.toml", "Cargo.lock"],
+    "build": ["Cargo.toml", "Cargo.lock", "src/model/Cargo.toml", "src/replication/Cargo.toml",
+              "src/explorer/Cargo.toml", "scripts/build-timings.py"],
 }
+
+# The make target that remeasures each kind.
+REMEASURE = {"timings": "timings", "benchmarks": "bench-report", "build": "build-timings"}
 
 STAMP = re.compile(r"<!-- measured: (\w+) sha256:([0-9a-f]{64}) -->")
 
@@ -89,8 +94,8 @@ def check(pages):
             stale.append(f"{page}: unknown kind {m.group(1)}")
         elif m.group(2) != fingerprint(m.group(1)):
             stale.append(f"{page}: measured other sources than these ({', '.join(PATHS[m.group(1)])} "
-                         f"changed since): rerun `make {'timings' if m.group(1) == 'timings' else 'bench-report'}` "
-                         "on a quiet machine and commit the page")
+                         f"changed since): rerun `make {REMEASURE[m.group(1)]}` on a quiet machine and "
+                         "commit the page")
     for s in stale:
         print(f"measured: {s}")
     if not stale:
