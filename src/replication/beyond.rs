@@ -160,7 +160,11 @@ pub fn exact_calibrated(
     // state from rest at the top voltage is then the `at_voltages` entry at that index, not
     // computed twice.
     let finest = ladder[ladder.len() - 1];
-    let known_finest = (fitted.settings == ladder_settings(finest))
+    let ladder_wing = ExactSettings {
+        links: finest,
+        ..ExactSettings::default()
+    };
+    let known_finest = (fitted.settings == ladder_wing)
         .then(|| voltages_v.iter().position(|&v| v == top))
         .flatten();
     let (at_voltages, coarse) = rayon::join(
@@ -219,16 +223,9 @@ fn link_ladder(links: usize) -> Vec<usize> {
     ladder
 }
 
-/// The settings of a rung of [`link_ladder`] (the exact wing's defaults but the links).
-fn ladder_settings(links: usize) -> ExactSettings {
-    ExactSettings {
-        links,
-        ..ExactSettings::default()
-    }
-}
-
 /// The rungs of a ladder ([`link_rung`]: each chain's steady state from rest at one voltage
-/// and drive), computed in parallel, in the ladder's order.
+/// and drive, the exact wing's default settings but the links), computed in parallel, in the
+/// ladder's order.
 fn ladder_rungs(
     sections: &SectionModel,
     damping_ratio: f64,
@@ -242,7 +239,7 @@ fn ladder_rungs(
             link_rung(
                 sections,
                 damping_ratio,
-                ladder_settings(links),
+                ExactSettings::default(),
                 links,
                 voltage_v,
                 drive_hz,

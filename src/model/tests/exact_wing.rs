@@ -512,8 +512,8 @@ fn exact_frequency_response_has_no_hysteresis_at_the_paper_damping() {
 /// resonance) both sweeps give the one branch of the exact wing (up = down). Near the peak
 /// the orbit moves by more than Newton's reach between points; the predictor of the change
 /// of the linear orbit ([`ForcedChain::linear_orbit`]) carries each point of the nearly
-/// linear `consistent` to the next, so none needs plain periods (without it, three points
-/// of each sweep did). The hardening `paper` still loses the reach once, just past its peak
+/// linear `consistent` to the next, so none needs plain periods (without it, the points
+/// nearest the peak did). The hardening `paper` still loses the reach once, just past its peak
 /// going up, and settles back on the branch after plain periods.
 #[test]
 fn coarse_sweeps_through_resonance_follow_the_branch() {

@@ -75,13 +75,7 @@ pub fn link_convergence(
     voltage_v: f64,
     drive_hz: f64,
 ) -> Result<LinkConvergence> {
-    if ladder.len() < 2 || ladder.windows(2).any(|w| w[1] <= w[0]) {
-        return Err(Error::invalid(
-            "link ladder",
-            format!("{ladder:?}"),
-            "must hold at least two ascending link counts",
-        ));
-    }
+    check_ladder(ladder)?;
     let rungs = ladder
         .iter()
         .map(|&links| {
@@ -96,6 +90,18 @@ pub fn link_convergence(
         })
         .collect::<Result<Vec<_>>>()?;
     LinkConvergence::from_rungs(&rungs)
+}
+
+/// A ladder of link counts must hold at least two, ascending (bad input otherwise).
+fn check_ladder(links: &[usize]) -> Result<()> {
+    if links.len() < 2 || links.windows(2).any(|w| w[1] <= w[0]) {
+        return Err(Error::invalid(
+            "link ladder",
+            format!("{links:?}"),
+            "must hold at least two ascending link counts",
+        ));
+    }
+    Ok(())
 }
 
 /// One rung of [`link_convergence`]: the steady state from rest of the chain of about `links`
@@ -126,13 +132,7 @@ impl LinkConvergence {
     /// (m), period maps integrated) for each, ascending in M, at least two; the Richardson
     /// limit of the two finest (order 2, see the module documentation).
     pub fn from_rungs(rungs: &[(usize, f64, usize)]) -> Result<Self> {
-        if rungs.len() < 2 || rungs.windows(2).any(|w| w[1].0 <= w[0].0) {
-            return Err(Error::invalid(
-                "link ladder",
-                format!("{:?}", rungs.iter().map(|r| r.0).collect::<Vec<_>>()),
-                "must hold at least two ascending link counts",
-            ));
-        }
+        check_ladder(&rungs.iter().map(|r| r.0).collect::<Vec<_>>())?;
         let by_links: Vec<(usize, f64)> = rungs.iter().map(|&(m, a, _)| (m, a)).collect();
         let n = by_links.len();
         let ((coarse_links, coarse), (fine_links, fine)) = (by_links[n - 2], by_links[n - 1]);

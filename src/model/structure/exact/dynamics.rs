@@ -57,12 +57,19 @@ pub struct ForcedChain<'a> {
     pub stage_solver: StageSolver,
     /// Link-angle shapes of the Newton subspace (the first linear modes, xᵀ G x = 1).
     pub newton_shapes: &'a [Vec<f64>],
-    /// Buffers of the stage residual, kept between calls so that it allocates nothing (it
-    /// runs several times per SDIRK stage).
+    /// Buffers of the stage residual and the forces, kept between calls so that they allocate
+    /// nothing (the residual runs several times per SDIRK stage).
     pub scratch: RefCell<ChainScratch>,
 }
 
-/// The buffers of [`ForcedChain`]'s residual (their contents are never read across calls).
+/// (sin θ, cos θ) of every link angle into `trig`.
+fn fill_trig(trig: &mut Vec<(f64, f64)>, q: &[f64]) {
+    trig.clear();
+    trig.extend(q.iter().map(|&t| math::sin_cos(t)));
+}
+
+/// The buffers of [`ForcedChain`]'s residual and forces (their contents are never read across
+/// calls).
 #[derive(Debug, Clone, Default)]
 pub struct ChainScratch {
     trig: Vec<(f64, f64)>,
@@ -171,10 +178,16 @@ impl MechanicalSystem for ForcedChain<'_> {
 
     /// Γ V(t)(w_k − w_{k+1}) − (Kθ)_k − α(Kθ̇)_k − Σ_l G_kl sin(θ_k − θ_l) θ̇_l².
     fn force(&self, t: f64, q: &[f64], v: &[f64], out: &mut [f64]) {
-        let trig: Vec<(f64, f64)> = q.iter().map(|&t| math::sin_cos(t)).collect();
-        let mut buffers = [vec![], vec![], vec![]];
-        let [a, b, c] = &mut buffers;
-        self.force_with(&trig, t, q, v, out, [a, b, c]);
+        let mut scratch = self.scratch.borrow_mut();
+        let ChainScratch {
+            trig,
+            squared,
+            centripetal,
+            damping,
+            ..
+        } = &mut *scratch;
+        fill_trig(trig, q);
+        self.force_with(trig, t, q, v, out, [squared, centripetal, damping]);
     }
 
     /// M(θ)a − g with the sines and cosines of θ computed once for both.
@@ -187,8 +200,7 @@ impl MechanicalSystem for ForcedChain<'_> {
             centripetal,
             damping,
         } = &mut *scratch;
-        trig.clear();
-        trig.extend(q.iter().map(|&t| math::sin_cos(t)));
+        fill_trig(trig, q);
         force.resize(q.len(), 0.0);
         self.force_with(trig, t, q, v, force, [squared, centripetal, damping]);
         self.chain.rotated_coupling_times(trig, a, false, out);
