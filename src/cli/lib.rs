@@ -107,11 +107,9 @@ pub fn write_outputs(
     let total = figures::selected(names)?.len() as u64;
     // A whole run takes seconds: a bar on a terminal, nothing when piped.
     let bar = progress::Progress::new(total, "outputs", quiet, 2);
-    let products = piezowing_replication::context::timed("build", || {
-        figures::build_reporting(&ctx, names, &|name| bar.step_named(name))
-    })?;
+    let written = figures::build_and_write(&ctx, names, out, &|name| bar.step_named(name));
     drop(bar);
-    piezowing_replication::context::timed("write", || figures::write(&products, out))
+    written
 }
 
 /// The `main` of a per-figure binary: `NAME [--out DIR]`, `--help`; anything else is bad

@@ -24,8 +24,6 @@ use piezowing_model::structure::multimode::{
 use piezowing_model::structure::section::SectionModel;
 use piezowing_model::structure::sweep::{frequency_sweep, Sweep, SweepSettings};
 
-use rayon::prelude::*;
-
 use crate::inputs::figures::BeyondSettings;
 use crate::resolve::ResolvedVariant;
 
@@ -167,33 +165,28 @@ pub fn exact_calibrated(
     let known_finest = (fitted.settings == ladder_wing)
         .then(|| voltages_v.iter().position(|&v| v == top))
         .flatten();
-    let (at_voltages, coarse) = rayon::join(
-        || {
-            voltages_v
-                .par_iter()
-                .map(|&v| {
-                    let response = if v == target.voltage_v {
-                        calibration.response.clone()
-                    } else {
-                        fitted.steady_state(v, drive_hz).map_err(|e| {
-                            e.context(format!(
-                                "the exact wing at its calibrated damping, {v} V, {drive_hz} Hz"
-                            ))
-                        })?
-                    };
-                    Ok((v, response))
-                })
-                .collect::<Result<Vec<_>>>()
-        },
-        || {
-            let rungs = match known_finest {
-                Some(_) => &ladder[..ladder.len() - 1],
-                None => &ladder[..],
+    // In order, on this thread: a cell's computation never waits on the thread pool (see
+    // `Context::warm`); the run computes the cells themselves in parallel.
+    let at_voltages = voltages_v
+        .iter()
+        .map(|&v| {
+            let response = if v == target.voltage_v {
+                calibration.response.clone()
+            } else {
+                fitted.steady_state(v, drive_hz).map_err(|e| {
+                    e.context(format!(
+                        "the exact wing at its calibrated damping, {v} V, {drive_hz} Hz"
+                    ))
+                })?
             };
-            ladder_rungs(&model.sections, zeta, rungs, top, drive_hz)
-        },
-    );
-    let (at_voltages, mut rungs) = (at_voltages?, coarse?);
+            Ok((v, response))
+        })
+        .collect::<Result<Vec<_>>>()?;
+    let rungs = match known_finest {
+        Some(_) => &ladder[..ladder.len() - 1],
+        None => &ladder[..],
+    };
+    let mut rungs = ladder_rungs(&model.sections, zeta, rungs, top, drive_hz)?;
     if let Some(i) = known_finest {
         let r = &at_voltages[i].1;
         rungs.push((
@@ -224,8 +217,7 @@ fn link_ladder(links: usize) -> Vec<usize> {
 }
 
 /// The rungs of a ladder ([`link_rung`]: each chain's steady state from rest at one voltage
-/// and drive, the exact wing's default settings but the links), computed in parallel, in the
-/// ladder's order.
+/// and drive, the exact wing's default settings but the links), in the ladder's order.
 fn ladder_rungs(
     sections: &SectionModel,
     damping_ratio: f64,
@@ -234,7 +226,7 @@ fn ladder_rungs(
     drive_hz: f64,
 ) -> Result<Vec<(usize, f64, usize)>> {
     ladder
-        .par_iter()
+        .iter()
         .map(|&links| {
             link_rung(
                 sections,
@@ -249,7 +241,7 @@ fn ladder_rungs(
 }
 
 /// The exact wing's convergence in the number of links at one voltage and drive, on the
-/// ladder links/4, links/2, links ([`link_ladder`], its rungs in parallel).
+/// ladder links/4, links/2, links ([`link_ladder`]).
 pub fn exact_convergence(
     model: &StructuralModel,
     links: usize,

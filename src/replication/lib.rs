@@ -11,6 +11,7 @@
 //! | [`quantities`] | the typed keys of the headline numbers |
 //! | [`resolve`] | a configuration with its damping settled |
 //! | [`context`] | one run's inputs, resolved once |
+//! | [`schedule`] | how a run spreads its cells and entries over the cores |
 //! | [`search`] | the structural and aerodynamic option searches |
 //! | [`design`] | the design search: a wing that reaches a target under given bounds |
 //! | [`figures`] | the registry of everything written: Figs. 6–15, beyond, the report |
@@ -32,6 +33,7 @@ pub mod product;
 pub mod quantities;
 pub mod report;
 pub mod resolve;
+pub mod schedule;
 pub mod search;
 pub mod sensitivity;
 pub mod verification;

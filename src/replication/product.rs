@@ -7,9 +7,9 @@ use std::path::Path;
 
 use piezowing_model::error::Result;
 
-use crate::io::atomic::write_atomic;
-use crate::io::plot::{render, Chart};
-use crate::io::table::{write_csv, Table};
+use crate::io::atomic::{stage_bytes, Staged};
+use crate::io::plot::{stage_render, Chart};
+use crate::io::table::{stage_csv, Table};
 
 /// One figure: its data (`data/NAME.csv`) and its chart (`figures/NAME.svg`, `.png`).
 #[derive(Debug, Clone)]
@@ -57,26 +57,42 @@ impl Product {
 
     /// Write it under `out`.
     pub fn write(&self, out: &Path) -> Result<()> {
+        for file in self.stage(out)? {
+            file.commit()?;
+        }
+        Ok(())
+    }
+
+    /// Write its files under `out` with temporary names ([`Staged`]): in place only once
+    /// committed, removed if dropped.
+    pub fn stage(&self, out: &Path) -> Result<Vec<Staged>> {
+        let generated = |dir: &str, name: &str, ext: &str| {
+            out.join("book")
+                .join("src")
+                .join(dir)
+                .join(format!("{name}.{ext}"))
+        };
         match self {
             Product::Figure(f) => {
-                write_csv(&out.join("data").join(format!("{}.csv", f.name)), &f.table)?;
-                render(&f.chart, &out.join("figures").join(&f.name))
+                let mut files = vec![stage_csv(
+                    &out.join("data").join(format!("{}.csv", f.name)),
+                    &f.table,
+                )?];
+                files.extend(stage_render(&f.chart, &out.join("figures").join(&f.name))?);
+                Ok(files)
             }
-            Product::Table(t) => write_csv(&out.join("data").join(format!("{}.csv", t.name)), t),
-            Product::Fragment { name, text } => write_atomic(
-                &out.join("book")
-                    .join("src")
-                    .join("generated")
-                    .join(format!("{name}.md")),
+            Product::Table(t) => Ok(vec![stage_csv(
+                &out.join("data").join(format!("{}.csv", t.name)),
+                t,
+            )?]),
+            Product::Fragment { name, text } => Ok(vec![stage_bytes(
+                &generated("generated", name, "md"),
                 text.as_bytes(),
-            ),
-            Product::BookScript { name, text } => write_atomic(
-                &out.join("book")
-                    .join("src")
-                    .join("explorer")
-                    .join(format!("{name}.js")),
+            )?]),
+            Product::BookScript { name, text } => Ok(vec![stage_bytes(
+                &generated("explorer", name, "js"),
                 text.as_bytes(),
-            ),
+            )?]),
         }
     }
 }

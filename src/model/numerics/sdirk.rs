@@ -221,19 +221,23 @@ impl Sdirk4 {
         self.stats.factorisations += 1;
         let mut guess = self.last_acceleration.clone();
         for i in 0..STAGES {
-            // Explicit part Z = y_n + h Σ_{j<i} a_ij F_j, F_j = (V_j, A_j).
-            for k in 0..n {
-                let (mut dq, mut dv) = (0.0, 0.0);
-                for (aij, (vj, accj)) in A[i][..i].iter().zip(
-                    self.stage_velocity[..i]
-                        .iter()
-                        .zip(&self.stage_acceleration[..i]),
-                ) {
-                    dq += aij * vj[k];
-                    dv += aij * accj[k];
+            // Explicit part Z = y_n + h Σ_{j<i} a_ij F_j, F_j = (V_j, A_j): the sums (in j
+            // order) accumulated in Z, stage by stage over contiguous vectors.
+            self.zq.iter_mut().for_each(|z| *z = 0.0);
+            self.zv.iter_mut().for_each(|z| *z = 0.0);
+            for (aij, (vj, accj)) in A[i][..i].iter().zip(
+                self.stage_velocity[..i]
+                    .iter()
+                    .zip(&self.stage_acceleration[..i]),
+            ) {
+                for (((zq, zv), v), a) in self.zq.iter_mut().zip(&mut self.zv).zip(vj).zip(accj) {
+                    *zq += aij * v;
+                    *zv += aij * a;
                 }
-                self.zq[k] = q0[k] + h * dq;
-                self.zv[k] = v0[k] + h * dv;
+            }
+            for (((zq, zv), q), v) in self.zq.iter_mut().zip(&mut self.zv).zip(q0).zip(v0) {
+                *zq = q + h * *zq;
+                *zv = v + h * *zv;
             }
             let t_stage = t + C[i] * h;
             self.predict(i, h, &mut guess);

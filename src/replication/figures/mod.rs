@@ -16,13 +16,13 @@ pub use crate::product::{Figure, Product};
 pub use explorer::explorer_data;
 
 use std::path::Path;
-
-use rayon::prelude::*;
+use std::sync::OnceLock;
 
 use piezowing_model::error::{Error, Result};
 
 use crate::context::Context;
 use crate::io::atomic::remove_stale_temporaries;
+use crate::schedule::{self, Heavy::*, HeavyCell, Job};
 
 /// One entry of the registry.
 pub struct Entry {
@@ -34,7 +34,44 @@ pub struct Entry {
     /// Whether it reads the flight sweeps ([`Context::flight`]): a run that builds it
     /// computes those first, on every core ([`Context::warm_flight`]).
     pub uses_flight: bool,
+    /// The heavy cells of the context it reads: a run computes them as jobs of their own
+    /// ([`crate::schedule`]), beside the entries.
+    pub reads: &'static [HeavyCell],
 }
+
+const BOTH_AT_DRIVE: &[HeavyCell] = &[(ModesAtDrive, "paper"), (ModesAtDrive, "consistent")];
+
+/// The cells of one configuration's model-forms figures.
+macro_rules! forms_reads {
+    ($c:literal) => {
+        &[
+            (ExactAtDrive, $c),
+            (ModesAtDrive, $c),
+            (Continuation, $c),
+            (ContinuationAllTerms, $c),
+            (ModesResponse { converged: false }, $c),
+            (ModesResponse { converged: true }, $c),
+            (ExactResponse, $c),
+        ]
+    };
+}
+
+const BEYOND_REPORT_READS: &[HeavyCell] = &[
+    (ModesAtDrive, "paper"),
+    (ModesAtDrive, "consistent"),
+    (Continuation, "paper"),
+    (Continuation, "consistent"),
+    (SlowSweep, "paper"),
+    (SlowSweep, "consistent"),
+    (ExactAtDrive, "paper"),
+    (ExactAtDrive, "consistent"),
+    (ExactConvergence, "paper"),
+    (ExactConvergence, "consistent"),
+    (ExactCalibrated, "paper"),
+    (ExactCalibrated, "consistent"),
+    (ContinuationAllTerms, "paper"),
+    (ContinuationAllTerms, "consistent"),
+];
 
 /// Everything the replication writes, in the order it is written.
 pub const REGISTRY: &[Entry] = &[
@@ -43,132 +80,154 @@ pub const REGISTRY: &[Entry] = &[
         what: "paper Fig. 6: microcantilever tip deflection at 0.5 V",
         build: micro::fig06,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "fig07",
         what: "paper Fig. 7: microcantilever tip deflection at 1.5 V",
         build: micro::fig07,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "fig08",
         what: "paper Fig. 8: wing tip deflection at 41 Hz for each voltage",
         build: wing::fig08,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "fig09",
         what: "paper Fig. 9: the flapping angle from the deflected wing, both readings",
         build: wing::fig09,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "fig10",
         what: "paper Fig. 10: flapping angle over one cycle",
         build: wing::fig10,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "freq_response_paper",
         what: "beyond the paper: multiple-scales frequency response of `paper`",
         build: response::paper,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "freq_response_consistent",
         what: "beyond the paper: multiple-scales frequency response of `consistent`",
         build: response::consistent,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "fig11",
         what: "paper Fig. 11: average lift against the flapping-axis pitch",
         build: flight::fig11,
         uses_flight: true,
+        reads: &[],
     },
     Entry {
         name: "fig12",
         what: "paper Fig. 12: average thrust against the flapping-axis pitch",
         build: flight::fig12,
         uses_flight: true,
+        reads: &[],
     },
     Entry {
         name: "fig13",
         what: "paper Fig. 13: average lift against flight speed",
         build: flight::fig13,
         uses_flight: true,
+        reads: &[],
     },
     Entry {
         name: "fig14",
         what: "paper Fig. 14: average thrust against flight speed",
         build: flight::fig14,
         uses_flight: true,
+        reads: &[],
     },
     Entry {
         name: "fig15",
         what: "paper Fig. 15: net lift (payload) of a pair against flight speed",
         build: flight::fig15,
         uses_flight: true,
+        reads: &[],
     },
     Entry {
         name: "validity_map_paper",
         what: "beyond the paper: where the single-mode model holds over drive frequency and voltage, `paper`",
         build: validity::paper,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "validity_map_consistent",
         what: "beyond the paper: the same for `consistent`",
         build: validity::consistent,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "continuation_paper",
         what: "beyond the paper: periodic orbits of Eq. (11) by continuation, every multiple-scales branch, the backbone and slow sweeps, `paper`",
         build: beyond::continuation_paper,
         uses_flight: false,
+        reads: &[(Continuation, "paper"), (SlowSweep, "paper")],
     },
     Entry {
         name: "continuation_consistent",
         what: "beyond the paper: the same for `consistent`",
         build: beyond::continuation_consistent,
         uses_flight: false,
+        reads: &[(Continuation, "consistent"), (SlowSweep, "consistent")],
     },
     Entry {
         name: "model_forms_paper",
         what: "beyond the paper: cubic single mode vs N modes vs the exact wing, over voltage at the drive and over frequency at the highest voltage, `paper`",
         build: beyond::forms_paper,
         uses_flight: false,
+        reads: forms_reads!("paper"),
     },
     Entry {
         name: "model_forms_consistent",
         what: "beyond the paper: the same for `consistent`",
         build: beyond::forms_consistent,
         uses_flight: false,
+        reads: forms_reads!("consistent"),
     },
     Entry {
         name: "claims",
         what: "beyond the paper: every quoted number, both configurations over the paper's value",
         build: claims::claims,
         uses_flight: true,
+        reads: BOTH_AT_DRIVE,
     },
     Entry {
         name: "explorer",
         what: "the book's explorer: both configurations as resolved, for the WebAssembly module (book/src/explorer/configurations.js)",
         build: explorer::explorer,
         uses_flight: false,
+        reads: &[],
     },
     Entry {
         name: "beyond_report",
         what: "beyond the paper: data/beyond.csv (continuation, N modes and the exact wing's numbers with their verdicts), the fragments of 'How far the model holds', and the opening verdict",
         build: crate::report::build_beyond,
         uses_flight: true,
+        reads: BEYOND_REPORT_READS,
     },
     Entry {
         name: "headline",
         what: "the replication report: data/headline.csv (the paper's numbers), the option searches, the ablation, the assumption register and the book's generated fragments",
         build: crate::report::build,
         uses_flight: true,
+        reads: BOTH_AT_DRIVE,
     },
 ];
 
@@ -212,18 +271,84 @@ pub fn build_reporting(
     names: &[String],
     done: &(dyn Fn(&'static str) + Sync),
 ) -> Result<Vec<(&'static str, Vec<Product>)>> {
+    run(ctx, names, done, |name, products| Ok((name, products)))
+}
+
+/// Build the named entries (all when `names` is empty) and write their products under `out`;
+/// returns the files written. Each entry's files are written under temporary names by the
+/// core that built it, while the others build, and renamed onto their names only once every
+/// entry is built: a failed run leaves every previous file in place and no temporary.
+pub fn build_and_write(
+    ctx: &Context,
+    names: &[String],
+    out: &Path,
+    done: &(dyn Fn(&'static str) + Sync),
+) -> Result<Vec<String>> {
+    remove_temporaries(out);
+    let staged = crate::context::timed("build", || {
+        run(ctx, names, done, |_, products| {
+            let mut files = vec![];
+            let mut staged = vec![];
+            for p in &products {
+                staged.extend(p.stage(out)?);
+                files.extend(p.files());
+            }
+            Ok((files, staged))
+        })
+    })?;
+    crate::context::timed("write", || {
+        let mut written = vec![];
+        for (files, staged) in staged {
+            for file in staged {
+                file.commit()?;
+            }
+            written.extend(files);
+        }
+        Ok(written)
+    })
+}
+
+/// Build the entries: the heavy cells they read and the entries themselves as jobs of
+/// [`schedule::in_order`], then `finish(name, products)` on the core that built each entry.
+/// The results come back in registry order, so they do not depend on the threads; of several
+/// failures, the first in that order is reported.
+fn run<T: Send + Sync>(
+    ctx: &Context,
+    names: &[String],
+    done: &(dyn Fn(&'static str) + Sync),
+    finish: impl Fn(&'static str, Vec<Product>) -> Result<T> + Sync,
+) -> Result<Vec<T>> {
     let entries = selected(names)?;
     if entries.iter().any(|e| e.uses_flight) {
         ctx.warm_flight();
     }
+    let named: Vec<(&'static str, &'static [HeavyCell])> =
+        entries.iter().map(|e| (e.name, e.reads)).collect();
+    let jobs = schedule::jobs(&named);
+    let built: Vec<OnceLock<Result<T>>> = entries.iter().map(|_| OnceLock::new()).collect();
+    schedule::in_order(jobs.len(), |j| match jobs[j] {
+        Job::Cell(cell) => {
+            crate::context::timed(&format!("cell {cell:?}"), || schedule::compute(ctx, cell))
+        }
+        Job::Entry(name) => {
+            let Some(i) = entries.iter().position(|e| e.name == name) else {
+                return;
+            };
+            let e = entries[i];
+            let result = crate::context::timed(&format!("entry {name}"), || (e.build)(ctx))
+                .map(|p| own_wing(p, ctx.inputs.own_wing.as_deref()))
+                .and_then(|p| finish(name, p))
+                .map_err(|err| err.context(format!("output `{name}`")));
+            let _ = built[i].set(result);
+            done(name);
+        }
+    });
     entries
-        .par_iter()
-        .map(|e| {
-            let built = crate::context::timed(&format!("entry {}", e.name), || (e.build)(ctx))
-                .map(|p| (e.name, own_wing(p, ctx.inputs.own_wing.as_deref())))
-                .map_err(|err| err.context(format!("output `{}`", e.name)));
-            done(e.name);
-            built
+        .iter()
+        .zip(built)
+        .map(|(e, cell)| {
+            cell.into_inner()
+                .unwrap_or_else(|| Err(Error::invalid("output", e.name, "was not built")))
         })
         .collect()
 }
@@ -240,12 +365,17 @@ fn own_wing(mut products: Vec<Product>, wing: Option<&str>) -> Vec<Product> {
     products
 }
 
-/// Write the products under `out`, after removing temporaries that killed runs left there.
-/// Nothing is written unless every entry was built.
-pub fn write(products: &[(&'static str, Vec<Product>)], out: &Path) -> Result<Vec<String>> {
+/// Remove the temporaries that killed runs left in the output folders under `out`.
+fn remove_temporaries(out: &Path) {
     for dir in ["data", "figures", "book/src/generated", "book/src/explorer"] {
         remove_stale_temporaries(&out.join(dir));
     }
+}
+
+/// Write the products under `out`, after removing temporaries that killed runs left there.
+/// Nothing is written unless every entry was built.
+pub fn write(products: &[(&'static str, Vec<Product>)], out: &Path) -> Result<Vec<String>> {
+    remove_temporaries(out);
     let mut written = vec![];
     for (_, ps) in products {
         for p in ps {

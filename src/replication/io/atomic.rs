@@ -38,11 +38,7 @@ fn create_parent(path: &Path) -> Result<()> {
 
 /// Write bytes to `path` atomically.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
-    produce_atomic(path, |tmp| {
-        let mut f = std::fs::File::create(tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()
-    })
+    stage_bytes(path, bytes)?.commit()
 }
 
 /// Run `produce` into a temporary path and rename it onto `path` only if it succeeds (for
@@ -52,16 +48,63 @@ pub fn produce_atomic<E: std::fmt::Display>(
     path: &Path,
     produce: impl FnOnce(&Path) -> std::result::Result<(), E>,
 ) -> Result<()> {
-    create_parent(path)?;
-    let tmp = temp_path(path);
-    let result = match produce(&tmp) {
-        Ok(()) => std::fs::rename(&tmp, path).map_err(|e| write_error(path, e)),
-        Err(e) => Err(write_error(path, e)),
-    };
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
+    stage(path, produce)?.commit()
+}
+
+/// A file written under its temporary name next to its own, not yet in place: [`Self::commit`]
+/// renames it onto its name; dropped without a commit (a run that failed elsewhere), it is
+/// removed.
+#[derive(Debug)]
+#[must_use = "a staged file is removed unless committed"]
+pub struct Staged {
+    temporary: Option<PathBuf>,
+    path: PathBuf,
+}
+
+impl Staged {
+    /// Put the file in place (an atomic rename).
+    pub fn commit(mut self) -> Result<()> {
+        match self.temporary.take() {
+            Some(tmp) => std::fs::rename(&tmp, &self.path).map_err(|e| {
+                let _ = std::fs::remove_file(&tmp);
+                write_error(&self.path, e)
+            }),
+            None => Ok(()),
+        }
     }
-    result
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if let Some(tmp) = self.temporary.take() {
+            let _ = std::fs::remove_file(tmp);
+        }
+    }
+}
+
+/// Run `produce` into a temporary path next to `path` (created with its folders), the file not
+/// yet in place; on an error the temporary is removed.
+pub fn stage<E: std::fmt::Display>(
+    path: &Path,
+    produce: impl FnOnce(&Path) -> std::result::Result<(), E>,
+) -> Result<Staged> {
+    create_parent(path)?;
+    let staged = Staged {
+        temporary: Some(temp_path(path)),
+        path: path.to_path_buf(),
+    };
+    let tmp = staged.temporary.as_deref().unwrap_or(path);
+    produce(tmp).map_err(|e| write_error(path, e))?;
+    Ok(staged)
+}
+
+/// [`stage`] bytes, flushed to the disk.
+pub fn stage_bytes(path: &Path, bytes: &[u8]) -> Result<Staged> {
+    stage(path, |tmp| {
+        let mut f = std::fs::File::create(tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()
+    })
 }
 
 /// Whether the process that wrote a temporary file is gone (so the file is stale).
@@ -122,6 +165,26 @@ mod tests {
         assert!(matches!(r, Err(Error::Write { .. })));
         assert_eq!(std::fs::read(&p).unwrap(), b"old");
         assert_eq!(std::fs::read_dir(&d).unwrap().count(), 1);
+        std::fs::remove_dir_all(&d).unwrap();
+    }
+
+    #[test]
+    fn a_staged_file_is_in_place_only_once_committed_and_gone_if_dropped() {
+        let d = scratch("staged");
+        let p = d.join("x.csv");
+        write_atomic(&p, b"old").unwrap();
+        let kept = stage_bytes(&p, b"new").unwrap();
+        let dropped = stage_bytes(&d.join("y.csv"), b"never").unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"old");
+        assert_eq!(std::fs::read_dir(&d).unwrap().count(), 3);
+        drop(dropped);
+        kept.commit().unwrap();
+        assert_eq!(std::fs::read(&p).unwrap(), b"new");
+        let names: Vec<_> = std::fs::read_dir(&d)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        assert_eq!(names, vec![std::ffi::OsString::from("x.csv")]);
         std::fs::remove_dir_all(&d).unwrap();
     }
 

@@ -11,7 +11,7 @@
 //!   ([`tick_label`]);
 //! - a title that is too long for the figure is set in a smaller font, not clipped.
 
-use crate::io::atomic::{produce_atomic, write_atomic};
+use crate::io::atomic::{stage, stage_bytes, Staged};
 use piezowing_model::error::{Error, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;
@@ -419,16 +419,23 @@ pub fn svg_text(chart: &Chart) -> Result<String> {
 
 /// Render `chart` to `<stem>.svg` and `<stem>.png`.
 pub fn render(chart: &Chart, stem: &Path) -> Result<()> {
-    let svg = stem.with_extension("svg");
-    let png = stem.with_extension("png");
-    write_atomic(&svg, svg_text(chart)?.as_bytes())?;
-    produce_atomic(&png, |p| {
+    for file in stage_render(chart, stem)? {
+        file.commit()?;
+    }
+    Ok(())
+}
+
+/// [`render`] under temporary names ([`Staged`]).
+pub fn stage_render(chart: &Chart, stem: &Path) -> Result<Vec<Staged>> {
+    let svg = stage_bytes(&stem.with_extension("svg"), svg_text(chart)?.as_bytes())?;
+    let png = stage(&stem.with_extension("png"), |p| {
         draw(
             BitMapBackend::new(p, figure_size(chart)).into_drawing_area(),
             chart,
         )
         .map_err(|e| e.to_string())
-    })
+    })?;
+    Ok(vec![svg, png])
 }
 
 #[cfg(test)]

@@ -4,7 +4,7 @@
 use polars::prelude::*;
 use std::path::Path;
 
-use crate::io::atomic::write_atomic;
+use crate::io::atomic::{stage_bytes, Staged};
 use piezowing_model::error::{Error, Result};
 
 /// A column of a table to be written.
@@ -101,6 +101,11 @@ impl ColumnData {
 /// Write a table as CSV (floats in scientific notation with 9 significant digits: stable and
 /// byte-identical across runs), atomically.
 pub fn write_csv(path: &Path, table: &Table) -> Result<()> {
+    stage_csv(path, table)?.commit()
+}
+
+/// [`write_csv`] under a temporary name ([`Staged`]).
+pub fn stage_csv(path: &Path, table: &Table) -> Result<Staged> {
     let buffer = csv_bytes(table).map_err(|e| match e {
         Error::Write { message, .. } => Error::Write {
             path: path.display().to_string(),
@@ -108,7 +113,7 @@ pub fn write_csv(path: &Path, table: &Table) -> Result<()> {
         },
         e => e,
     })?;
-    write_atomic(path, &buffer)
+    stage_bytes(path, &buffer)
 }
 
 /// A table as CSV bytes (floats in scientific notation with 9 significant digits: stable and

@@ -250,15 +250,15 @@ impl LinkChain {
     /// out = K x: the joint springs, (Kx)_k = k_k (x_k − x_{k−1}) − k_{k+1} (x_{k+1} − x_k),
     /// x₋₁ = 0 (the clamp), no spring beyond the tip link.
     pub fn stiffness_times(&self, x: &[f64], out: &mut [f64]) {
-        let k = &self.joint_stiffness_n_m_rad;
-        let m = self.links();
-        for i in 0..m {
-            let below = if i == 0 { 0.0 } else { x[i - 1] };
-            let mut f = k[i] * (x[i] - below);
-            if i + 1 < m {
-                f -= k[i + 1] * (x[i + 1] - x[i]);
+        // Each spring's moment k_J (x_J − x_{J−1}) once, on both links it joins.
+        let mut below = 0.0;
+        for (i, (&k, &xi)) in self.joint_stiffness_n_m_rad.iter().zip(x).enumerate() {
+            let moment = k * (xi - below);
+            below = xi;
+            if i > 0 {
+                out[i - 1] -= moment;
             }
-            out[i] = f;
+            out[i] = moment;
         }
     }
 

@@ -9,6 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::*;
+use crate::io::atomic::{produce_atomic, write_atomic};
 
 /// A line over a heat map.
 #[derive(Debug, Clone)]
