@@ -70,7 +70,8 @@ pub trait MechanicalSystem {
 
 // SDIRK4 of Hairer & Wanner (IV.6.16): γ = 1/4, stiffly accurate (b = last row of A).
 const GAMMA: f64 = 0.25;
-const STAGES: usize = 5;
+/// Stages of the method.
+pub const STAGES: usize = 5;
 const C: [f64; STAGES] = [0.25, 0.75, 11.0 / 20.0, 0.5, 1.0];
 const A: [[f64; STAGES]; STAGES] = [
     [0.25, 0.0, 0.0, 0.0, 0.0],
@@ -207,6 +208,22 @@ impl Sdirk4 {
         y: &mut PhaseVector,
         h: f64,
     ) -> Result<()> {
+        self.step_guided(sys, t, y, h, None, None)
+    }
+
+    /// [`Self::step`] with the stage accelerations of a nearby trajectory at the same step
+    /// (`guide`: [`STAGES`] × dof values, stage by stage) as the initial guesses of Newton's
+    /// iterations in place of the predictor, and this step's stage accelerations appended to
+    /// `record`. The guesses change the iterations, not the solution (beyond the tolerance).
+    pub fn step_guided(
+        &mut self,
+        sys: &impl MechanicalSystem,
+        t: f64,
+        y: &mut PhaseVector,
+        h: f64,
+        guide: Option<&[f64]>,
+        mut record: Option<&mut Vec<f64>>,
+    ) -> Result<()> {
         let n = self.dof;
         if y.0.len() != 2 * n || sys.dof() != n {
             return Err(Error::invalid(
@@ -240,7 +257,12 @@ impl Sdirk4 {
                 *zv = v + h * *zv;
             }
             let t_stage = t + C[i] * h;
-            self.predict(i, h, &mut guess);
+            match guide {
+                Some(g) if g.len() == STAGES * n => guess.copy_from_slice(&g[i * n..(i + 1) * n]),
+                _ => {
+                    self.predict(i, h, &mut guess);
+                }
+            }
             let acc = &mut self.stage_acceleration[i];
             acc.copy_from_slice(&guess);
             let mut converged = false;
@@ -297,6 +319,9 @@ impl Sdirk4 {
                 *sv = zv + hg * a;
             }
             guess.copy_from_slice(acc);
+            if let Some(r) = record.as_deref_mut() {
+                r.extend_from_slice(acc);
+            }
         }
         // Stiffly accurate: y_{n+1} is the last stage.
         let last = STAGES - 1;
@@ -328,6 +353,30 @@ impl Sdirk4 {
     ) -> Result<()> {
         for i in 0..steps {
             self.step(sys, t0 + i as f64 * h, y, h)?;
+        }
+        Ok(())
+    }
+
+    /// [`Self::advance`] guided by a nearby trajectory's stage accelerations over the same
+    /// steps (`guide`: steps × [`STAGES`] × dof values, see [`Self::step_guided`]), recording
+    /// this one's into `record` (cleared first).
+    #[allow(clippy::too_many_arguments)]
+    pub fn advance_guided(
+        &mut self,
+        sys: &impl MechanicalSystem,
+        t0: f64,
+        y: &mut PhaseVector,
+        h: f64,
+        steps: usize,
+        guide: Option<&[f64]>,
+        record: &mut Vec<f64>,
+    ) -> Result<()> {
+        let per_step = STAGES * self.dof;
+        let guide = guide.filter(|g| g.len() == steps * per_step);
+        record.clear();
+        for i in 0..steps {
+            let g = guide.map(|g| &g[i * per_step..(i + 1) * per_step]);
+            self.step_guided(sys, t0 + i as f64 * h, y, h, g, Some(record))?;
         }
         Ok(())
     }

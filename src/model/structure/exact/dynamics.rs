@@ -25,7 +25,7 @@ use crate::numerics::dopri5::PhaseVector;
 use crate::numerics::linalg::{cholesky, cholesky_solve_in_place};
 use crate::numerics::math;
 use crate::numerics::periodic_orbit::{PeriodMap, Subspace};
-use crate::numerics::sdirk::{MechanicalSystem, Sdirk4, SdirkSettings};
+use crate::numerics::sdirk::{MechanicalSystem, Sdirk4, SdirkSettings, STAGES};
 use crate::structure::exact::chain::LinkChain;
 
 /// How the SDIRK stage equations of the chain are solved (the same equations, the same
@@ -60,6 +60,44 @@ pub struct ForcedChain<'a> {
     /// Buffers of the stage residual and the forces, kept between calls so that they allocate
     /// nothing (the residual runs several times per SDIRK stage).
     pub scratch: RefCell<ChainScratch>,
+    /// The last period integrated: its start and its stage accelerations, the guesses of the
+    /// next period's stages if it starts nearby ([`GUIDE_DISTANCE`]).
+    pub last_period: RefCell<Option<PeriodGuide>>,
+}
+
+/// A period of the chain: the state it started from and every stage acceleration of its steps.
+#[derive(Debug, Clone, Default)]
+pub struct PeriodGuide {
+    start: Vec<f64>,
+    accelerations: Vec<f64>,
+}
+
+/// A period starting within this distance of the last one's start (relative, the largest
+/// change of a link angle against the largest angle, and the same for the rates) takes that
+/// period's stage accelerations as the guesses of its own Newton iterations. Near an orbit
+/// (Newton shooting, its finite-difference columns, the recorded cycle) they are far closer
+/// than the predictor's extrapolation: about a tenth of the iterations fewer. Far from it (a
+/// transient from rest) the predictor is the better guess.
+pub const GUIDE_DISTANCE: f64 = 1e-3;
+
+impl PeriodGuide {
+    /// The guesses for a period from `start`, if it lies within [`GUIDE_DISTANCE`].
+    fn near(&self, start: &[f64]) -> Option<&[f64]> {
+        let n = start.len() / 2;
+        let distance = |range: std::ops::Range<usize>| {
+            let (size, change) = self.start[range.clone()]
+                .iter()
+                .zip(&start[range])
+                .fold((0.0f64, 0.0f64), |(s, c), (a, b)| {
+                    (s.max(a.abs()), c.max((a - b).abs()))
+                });
+            change / size
+        };
+        let close = self.start.len() == start.len()
+            && distance(0..n) <= GUIDE_DISTANCE
+            && distance(n..2 * n) <= GUIDE_DISTANCE;
+        close.then_some(self.accelerations.as_slice())
+    }
 }
 
 /// (sin θ, cos θ) of every link angle into `trig`.
@@ -139,8 +177,15 @@ impl ForcedChain<'_> {
         let mut integrator = Sdirk4::new(self.chain.links(), self.sdirk);
         let mut out = Vec::with_capacity(self.steps_per_period + 1);
         out.push(y.clone());
+        let last = self.last_period.borrow();
+        let guide = last
+            .as_ref()
+            .and_then(|g| g.near(state))
+            .filter(|g| g.len() == self.steps_per_period * STAGES * self.chain.links());
+        let per_step = STAGES * self.chain.links();
         for i in 0..self.steps_per_period {
-            integrator.step(self, i as f64 * h, &mut y, h)?;
+            let g = guide.map(|g| &g[i * per_step..(i + 1) * per_step]);
+            integrator.step_guided(self, i as f64 * h, &mut y, h, g, None)?;
             out.push(y.clone());
         }
         Ok(out)
@@ -151,15 +196,28 @@ impl ForcedChain<'_> {
         let h = self.step_s();
         let mut y = PhaseVector(state.to_vec());
         let mut integrator = Sdirk4::new(self.chain.links(), self.sdirk);
+        let mut last = self.last_period.take();
+        let mut record = Vec::new();
         for c in 0..cycles {
-            integrator.advance(
+            let start = y.0.clone();
+            integrator.advance_guided(
                 self,
                 c as f64 * self.period_s(),
                 &mut y,
                 h,
                 self.steps_per_period,
+                last.as_ref().and_then(|g| g.near(&start)),
+                &mut record,
             )?;
+            let accelerations = std::mem::take(&mut record);
+            if let Some(old) = last.replace(PeriodGuide {
+                start,
+                accelerations,
+            }) {
+                record = old.accelerations;
+            }
         }
+        self.last_period.replace(last);
         Ok(y.0)
     }
 }

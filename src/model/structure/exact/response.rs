@@ -289,6 +289,7 @@ impl ExactWing {
             stage_solver: self.settings.stage_solver,
             newton_shapes: &self.newton_shapes,
             scratch: Default::default(),
+            last_period: Default::default(),
         }
     }
 
