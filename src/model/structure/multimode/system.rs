@@ -35,6 +35,21 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// The N dot products of the consecutive blocks of `blocks` (N blocks of x's length) with x,
+/// computed side by side: each is summed in index order from −0, as [`dot`] (`Iterator::sum`
+/// of f64 starts from −0), so each gives the same bits.
+#[inline(always)]
+fn lockstep_dots<const N: usize>(blocks: &[f64], x: &[f64]) -> [f64; N] {
+    let n = x.len();
+    let mut out = [-0.0; N];
+    for (k, xk) in x.iter().enumerate() {
+        for (b, o) in out.iter_mut().enumerate() {
+            *o += blocks[b * n + k] * xk;
+        }
+    }
+    out
+}
+
 impl MultiModeSystem<'_> {
     /// f(t) = V cos Ωt (V).
     pub fn voltage_at(&self, t: f64) -> f64 {
@@ -96,15 +111,18 @@ impl MultiModeSystem<'_> {
             let mut force = f * c.piezo_force_n_v[a] - self.damping_n_s_m[a] * qd[a];
             force -= dot(&c.stiffness_n_m[a * N..(a + 1) * N], q);
             force += f * dot(&c.piezo_quadratic_n_v_m2[a * n2..(a + 1) * n2], qq);
-            for b in 0..N {
-                let block = (a * N + b) * n2;
-                // C_abde q_b q_d q_e.
-                let mut cubic = dot(&c.cubic_stiffness_n_m3[block..block + n2], qq);
-                if self.inertia_nonlinear {
-                    // R_abde q_b (q_d q̈_e + q̇_d q̇_e).
-                    let r = &c.inertia_kg_m2[block..block + n2];
-                    cubic += dot(r, vv);
-                    let row = &mut matrix[a];
+            let rows = a * N * n2..(a + 1) * N * n2;
+            // C_abde q_d q_e for every b: the N dot products in lockstep (independent chains,
+            // each summed in its own order from −0, as `dot`'s `sum` does).
+            let mut cubic = lockstep_dots::<N>(&c.cubic_stiffness_n_m3[rows.clone()], qq);
+            if self.inertia_nonlinear {
+                // R_abde (q_d q̈_e + q̇_d q̇_e).
+                let r = &c.inertia_kg_m2[rows];
+                let inertial = lockstep_dots::<N>(r, vv);
+                let row = &mut matrix[a];
+                for b in 0..N {
+                    cubic[b] += inertial[b];
+                    let r = &r[b * n2..(b + 1) * n2];
                     for d in 0..N {
                         let qbd = q[b] * q[d];
                         for (m, r) in row.iter_mut().zip(&r[d * N..(d + 1) * N]) {
@@ -112,7 +130,9 @@ impl MultiModeSystem<'_> {
                         }
                     }
                 }
-                force -= q[b] * cubic;
+            }
+            for b in 0..N {
+                force -= q[b] * cubic[b];
             }
             out[a] = force;
         }
