@@ -26,6 +26,30 @@ pub trait OdeState: Clone {
     fn max_abs_coordinate(&self) -> f64;
 }
 
+/// `out[i] = base[i] + h Σ_j c_j values(k_j)[i]` (`base` = 0 when `None`) for every `i` of
+/// `out`: [`OdeState::combine_into`] for states stored as values. Each sum is formed in the
+/// order of `terms` from +0, as a scalar loop would, but term by term over contiguous values
+/// (accumulated in `out` itself).
+#[inline(always)]
+pub fn combine_values<'a, S: 'a>(
+    out: &mut [f64],
+    base: Option<&[f64]>,
+    h: f64,
+    terms: &[(f64, &'a S)],
+    values: impl Fn(&'a S) -> &'a [f64],
+) {
+    out.iter_mut().for_each(|o| *o = 0.0);
+    for &(c, k) in terms {
+        for (o, v) in out.iter_mut().zip(values(k)) {
+            *o += c * v;
+        }
+    }
+    match base {
+        Some(b) => out.iter_mut().zip(b).for_each(|(o, b)| *o = b + h * *o),
+        None => out.iter_mut().for_each(|o| *o = 0.0 + h * *o),
+    }
+}
+
 /// A first-order system y' = f(t, y).
 pub trait System<S: OdeState> {
     /// Write f(t, y) into `dy`.
@@ -97,13 +121,7 @@ impl OdeState for PhaseVector {
     fn combine_into(out: &mut Self, base: Option<&Self>, h: f64, terms: &[(f64, &Self)]) {
         let n = terms.first().map(|t| t.1 .0.len()).unwrap_or(0);
         out.0.resize(n, 0.0);
-        for i in 0..n {
-            let mut s = 0.0;
-            for &(c, k) in terms {
-                s += c * k.0[i];
-            }
-            out.0[i] = base.map_or(0.0, |b| b.0[i]) + h * s;
-        }
+        combine_values(&mut out.0, base.map(|b| b.0.as_slice()), h, terms, |k| &k.0);
     }
 
     /// Norm-wise in each half: every coordinate's error is measured against the largest

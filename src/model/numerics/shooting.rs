@@ -17,7 +17,9 @@ use serde::Serialize;
 
 use crate::error::{Error, Result};
 use crate::numerics::arclength::{Curve, NewtonSettings};
-use crate::numerics::dopri5::{Integrator, ModalState, OdeState, Stats, System, Tolerances};
+use crate::numerics::dopri5::{
+    combine_values, Integrator, ModalState, OdeState, Stats, System, Tolerances,
+};
 use crate::numerics::math;
 use crate::numerics::periodic::Forced;
 
@@ -166,13 +168,14 @@ impl FlowSensitivities {
 
 impl OdeState for FlowSensitivities {
     fn combine_into(out: &mut Self, base: Option<&Self>, h: f64, terms: &[(f64, &Self)]) {
-        for i in 0..out.active {
-            let mut sum = 0.0;
-            for &(c, k) in terms {
-                sum += c * k.values[i];
-            }
-            out.values[i] = base.map_or(0.0, |b| b.values[i]) + h * sum;
-        }
+        let n = out.active;
+        combine_values(
+            &mut out.values[..n],
+            base.map(|b| &b.values[..n]),
+            h,
+            terms,
+            |k| &k.values[..n],
+        );
     }
 
     /// The error of the state alone: the sensitivities take the steps of the nominal

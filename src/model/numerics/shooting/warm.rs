@@ -120,13 +120,13 @@ struct StateAndMonodromy {
 
 impl OdeState for StateAndMonodromy {
     fn combine_into(out: &mut Self, base: Option<&Self>, h: f64, terms: &[(f64, &Self)]) {
-        for i in 0..out.values.len() {
-            let mut sum = 0.0;
-            for &(c, k) in terms {
-                sum += c * k.values[i];
-            }
-            out.values[i] = base.map_or(0.0, |b| b.values[i]) + h * sum;
-        }
+        combine_values(
+            &mut out.values,
+            base.map(|b| b.values.as_slice()),
+            h,
+            terms,
+            |k| &k.values,
+        );
     }
 
     /// The error of the state alone, as [`FlowSensitivities`]: the same steps as a plain
