@@ -29,7 +29,8 @@ pub fn cos(x: f64) -> f64 {
     libm::cos(x)
 }
 
-/// (sin x, cos x).
+/// (sin x, cos x): the same bits as [`sin`] and [`cos`] apart (the `libm` kernels and argument
+/// reduction are shared; a test checks it), for one argument reduction instead of two.
 #[inline]
 pub fn sin_cos(x: f64) -> (f64, f64) {
     libm::sincos(x)
@@ -128,6 +129,25 @@ pub fn hypot(x: f64, y: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The model computes sin and cos of one argument with `sin_cos` where it used `sin` and
+    /// `cos` apart, and relies on the same bits: tiny arguments (each function's own threshold),
+    /// the range without reduction, each quadrant of the reduction and large arguments.
+    #[test]
+    fn sin_cos_is_sin_and_cos_bit_for_bit() {
+        let mut x = 1e-12;
+        let mut checked = 0;
+        while x < 1e6 {
+            for v in [x, -x, x * (1.0 + 1e-9), std::f64::consts::FRAC_PI_4 * x] {
+                let (s, c) = sin_cos(v);
+                assert_eq!(s.to_bits(), sin(v).to_bits(), "sin {v:e}");
+                assert_eq!(c.to_bits(), cos(v).to_bits(), "cos {v:e}");
+                checked += 1;
+            }
+            x *= 1.0137;
+        }
+        assert!(checked > 10_000);
+    }
 
     /// The functions agree with the standard library's to a few units in the last place (they
     /// are not required to be equal: that is the point of this module).

@@ -263,8 +263,9 @@ pub fn cycle_measures(samples: &[(f64, ModalState)], period: f64) -> (f64, f64, 
         lo = lo.min(y.q);
         hi = hi.max(y.q);
         let phase = 2.0 * std::f64::consts::PI * (t - t0) / period;
-        c += y.q * math::cos(phase);
-        s += y.q * math::sin(phase);
+        let (sin, cos) = math::sin_cos(phase);
+        c += y.q * cos;
+        s += y.q * sin;
         mean += y.q;
     }
     let nf = n as f64;

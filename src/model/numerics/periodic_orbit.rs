@@ -474,8 +474,9 @@ pub fn first_harmonic(samples: &[f64]) -> Complex {
     let (mut c, mut s) = (0.0, 0.0);
     for (j, x) in samples.iter().enumerate() {
         let phase = 2.0 * std::f64::consts::PI * j as f64 / n as f64;
-        c += x * math::cos(phase);
-        s += x * math::sin(phase);
+        let (sin, cos) = math::sin_cos(phase);
+        c += x * cos;
+        s += x * sin;
     }
     let scale = 2.0 / n.max(1) as f64;
     Complex {

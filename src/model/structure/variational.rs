@@ -43,8 +43,10 @@ impl ReducedModel {
     /// ∂a/∂Ω = −N_f (∂f/∂Ω)/D, with N_q = ω² + 2k1 f q + 3k2 q² + k3 q̇², N_q̇ = μ + 2k3 q q̇,
     /// N_f = k1 q² + k4, D_q = 2k3 q.
     fn pieces(&self, t: f64, y: &ModalState) -> Pieces {
-        let j = self.jacobian_pieces(t, y);
-        let f_drive = -self.voltage_v * t * math::sin(self.drive_rad_s * t);
+        // One sincos: the same bits as sin and cos apart (the `libm` kernels are shared).
+        let (sin, cos) = math::sin_cos(self.drive_rad_s * t);
+        let j = self.jacobian_pieces_at(cos, y);
+        let f_drive = -self.voltage_v * t * sin;
         Pieces {
             voltage_v: j.voltage_v,
             voltage_drive: f_drive,
@@ -58,11 +60,15 @@ impl ReducedModel {
 
     /// The pieces of [`Self::pieces`] that do not involve ∂f/∂Ω.
     fn jacobian_pieces(&self, t: f64, y: &ModalState) -> JacobianPieces {
+        self.jacobian_pieces_at(math::cos(self.drive_rad_s * t), y)
+    }
+
+    /// [`Self::jacobian_pieces`] with cos Ωt given.
+    fn jacobian_pieces_at(&self, cos_phase: f64, y: &ModalState) -> JacobianPieces {
         let c = &self.coefficients;
         let (q, v) = (y.q, y.q_dot);
         let w2 = c.omega_rad_s * c.omega_rad_s;
-        let phase = self.drive_rad_s * t;
-        let f = self.voltage_v * math::cos(phase);
+        let f = self.voltage_v * cos_phase;
         let d = 1.0 + c.k3 * q * q;
         let n = self.mu_per_s * v
             + w2 * q

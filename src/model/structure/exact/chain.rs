@@ -295,7 +295,8 @@ impl LinkChain {
             .iter()
             .zip(theta)
             .fold((0.0, 0.0), |(x, y), (h, t)| {
-                (x + h * math::cos(*t), y + h * math::sin(*t))
+                let (sin, cos) = math::sin_cos(*t);
+                (x + h * cos, y + h * sin)
             })
     }
 
