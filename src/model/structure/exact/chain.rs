@@ -214,35 +214,54 @@ impl LinkChain {
         sine_form: bool,
         out: &mut [f64],
     ) {
+        self.rotated_coupling_times_of(trig, [x], [sine_form], [out]);
+    }
+
+    /// [`Self::rotated_coupling_times`] of several vectors at once (each with its form), in
+    /// one pass over the chain: the residual's mass and velocity-squared terms share the
+    /// sweeps. Every output gets the operations of its own call, in the same order.
+    #[inline(always)]
+    pub fn rotated_coupling_times_of<const K: usize>(
+        &self,
+        trig: &[(f64, f64)],
+        x: [&[f64]; K],
+        sine_form: [bool; K],
+        out: [&mut [f64]; K],
+    ) {
         let m = self.links();
         let h = &self.link_length_m;
         let u = &self.coupling_tail;
-        let weights = |k: usize| {
-            let (s, c) = trig[k];
-            if sine_form {
+        let weights = |j: usize, (s, c): (f64, f64)| {
+            if sine_form[j] {
                 (s, -c)
             } else {
                 (c, s)
             }
         };
         // Σ_{l>k} u_l (c_l x_l, s_l x_l), from the tip.
-        let (mut above_c, mut above_s) = (0.0, 0.0);
+        let mut above = [(0.0, 0.0); K];
         for k in (0..m).rev() {
-            let (alpha, beta) = weights(k);
-            out[k] = h[k] * (alpha * above_c + beta * above_s);
             let (s, c) = trig[k];
-            above_c += u[k] * c * x[k];
-            above_s += u[k] * s * x[k];
+            for j in 0..K {
+                let (alpha, beta) = weights(j, trig[k]);
+                let (above_c, above_s) = &mut above[j];
+                out[j][k] = h[k] * (alpha * *above_c + beta * *above_s);
+                *above_c += u[k] * c * x[j][k];
+                *above_s += u[k] * s * x[j][k];
+            }
         }
         // Σ_{l<k} h_l (c_l x_l, s_l x_l) and the diagonal, from the root.
-        let (mut below_c, mut below_s) = (0.0, 0.0);
+        let mut below = [(0.0, 0.0); K];
         for k in 0..m {
-            let (alpha, beta) = weights(k);
             let (s, c) = trig[k];
-            out[k] += u[k] * (alpha * below_c + beta * below_s)
-                + self.coupling_diagonal[k] * (alpha * c + beta * s) * x[k];
-            below_c += h[k] * c * x[k];
-            below_s += h[k] * s * x[k];
+            for j in 0..K {
+                let (alpha, beta) = weights(j, trig[k]);
+                let (below_c, below_s) = &mut below[j];
+                out[j][k] += u[k] * (alpha * *below_c + beta * *below_s)
+                    + self.coupling_diagonal[k] * (alpha * c + beta * s) * x[j][k];
+                *below_c += h[k] * c * x[j][k];
+                *below_s += h[k] * s * x[j][k];
+            }
         }
     }
     // ANCHOR_END: chain_mass

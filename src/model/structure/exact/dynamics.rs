@@ -260,8 +260,17 @@ impl MechanicalSystem for ForcedChain<'_> {
         } = &mut *scratch;
         fill_trig(trig, q);
         force.resize(q.len(), 0.0);
-        self.force_with(trig, t, q, v, force, [squared, centripetal, damping]);
-        self.chain.rotated_coupling_times(trig, a, false, out);
+        squared.clear();
+        squared.extend(v.iter().map(|x| x * x));
+        centripetal.resize(q.len(), 0.0);
+        // The mass times a and the velocity-squared terms in one pass over the chain.
+        self.chain.rotated_coupling_times_of(
+            trig,
+            [a, squared],
+            [false, true],
+            [&mut *out, &mut *centripetal],
+        );
+        self.forces_given_centripetal(t, q, v, centripetal, force, damping);
         for (o, gi) in out.iter_mut().zip(force.iter()) {
             *o -= gi;
         }
@@ -330,12 +339,25 @@ impl ForcedChain<'_> {
         out: &mut [f64],
         [squared, centripetal, kv]: [&mut Vec<f64>; 3],
     ) {
-        let m = q.len();
         squared.clear();
         squared.extend(v.iter().map(|x| x * x));
-        centripetal.resize(m, 0.0);
+        centripetal.resize(q.len(), 0.0);
         self.chain
             .rotated_coupling_times(trig, squared, true, centripetal);
+        self.forces_given_centripetal(t, q, v, centripetal, out, kv);
+    }
+
+    /// The generalised forces g given the velocity-squared terms `centripetal`, with a buffer.
+    fn forces_given_centripetal(
+        &self,
+        t: f64,
+        q: &[f64],
+        v: &[f64],
+        centripetal: &[f64],
+        out: &mut [f64],
+        kv: &mut Vec<f64>,
+    ) {
+        let m = q.len();
         kv.resize(m, 0.0);
         self.chain.stiffness_times(v, kv);
         self.chain.stiffness_times(q, out);
