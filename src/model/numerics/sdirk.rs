@@ -268,9 +268,15 @@ impl Sdirk4 {
             let mut converged = false;
             let mut previous_correction = f64::INFINITY;
             for _ in 0..self.settings.max_newton_iterations {
-                for (k, a) in acc.iter().enumerate() {
-                    self.v[k] = self.zv[k] + hg * a;
-                    self.q[k] = self.zq[k] + hg * self.v[k];
+                for (((v, q), (zv, zq)), a) in self
+                    .v
+                    .iter_mut()
+                    .zip(self.q.iter_mut())
+                    .zip(self.zv.iter().zip(&self.zq))
+                    .zip(acc.iter())
+                {
+                    *v = zv + hg * a;
+                    *q = zq + hg * *v;
                 }
                 sys.residual(t_stage, &self.q, &self.v, acc, &mut self.residual);
                 sys.solve_iteration(&self.factor, &mut self.residual);
