@@ -133,6 +133,8 @@ pub struct Sdirk4 {
     factor: Vec<f64>,
     /// The last stage acceleration of the previous step: the first stage's initial guess.
     last_acceleration: Vec<f64>,
+    /// The buffer of a stage's initial guess (kept, so that a step allocates nothing).
+    guess: Vec<f64>,
     /// The previous step's stage accelerations and its size (s), for the predictor.
     previous_acceleration: Vec<Vec<f64>>,
     previous_step_s: Option<f64>,
@@ -154,6 +156,7 @@ impl Sdirk4 {
             residual: vec![0.0; dof],
             factor: Vec::new(),
             last_acceleration: vec![0.0; dof],
+            guess: Vec::with_capacity(dof),
             previous_acceleration: vec![vec![0.0; dof]; STAGES],
             previous_step_s: None,
         }
@@ -172,13 +175,19 @@ impl Sdirk4 {
             return false;
         }
         let target = C[i] * h;
-        // (time from t_n (s), stage, from this step).
-        let mut nodes: Vec<(f64, usize, bool)> = (0..STAGES)
-            .map(|j| ((C[j] - 1.0) * hp, j, false))
-            .chain((0..i).map(|j| (C[j] * h, j, true)))
-            .collect();
+        // (time from t_n (s), stage, from this step), on the stack.
+        let mut all = [(0.0, 0, false); 2 * STAGES];
+        let count = STAGES + i;
+        for (slot, node) in all.iter_mut().zip(
+            (0..STAGES)
+                .map(|j| ((C[j] - 1.0) * hp, j, false))
+                .chain((0..i).map(|j| (C[j] * h, j, true))),
+        ) {
+            *slot = node;
+        }
+        let nodes = &mut all[..count];
         nodes.sort_by(|a, b| (a.0 - target).abs().total_cmp(&(b.0 - target).abs()));
-        nodes.truncate(k);
+        let nodes = &nodes[..k.min(count)];
         guess.iter_mut().for_each(|g| *g = 0.0);
         for (m, &(tm, j, current)) in nodes.iter().enumerate() {
             let weight: f64 = nodes
@@ -236,7 +245,9 @@ impl Sdirk4 {
         let (q0, v0) = y.0.split_at(n);
         sys.factor_iteration(q0, v0, hg, &mut self.factor)?;
         self.stats.factorisations += 1;
-        let mut guess = self.last_acceleration.clone();
+        let mut guess = std::mem::take(&mut self.guess);
+        guess.clear();
+        guess.extend_from_slice(&self.last_acceleration);
         for i in 0..STAGES {
             // Explicit part Z = y_n + h Σ_{j<i} a_ij F_j, F_j = (V_j, A_j): the sums (in j
             // order) accumulated in Z, stage by stage over contiguous vectors.
@@ -344,6 +355,7 @@ impl Sdirk4 {
         );
         self.previous_step_s = Some(h);
         self.stats.steps += 1;
+        self.guess = guess;
         Ok(())
     }
     // ANCHOR_END: sdirk_step

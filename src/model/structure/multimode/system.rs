@@ -196,7 +196,10 @@ impl System<PhaseVector> for MultiModeSystem<'_> {
         dy.0.resize(2 * n, 0.0);
         let (q, qd) = y.0.split_at(n);
         let (rates, accelerations) = dy.0.split_at_mut(n);
-        rates.copy_from_slice(qd);
+        // Element by element: a call of `memcpy` costs more than copying a few values.
+        for (r, v) in rates.iter_mut().zip(qd) {
+            *r = *v;
+        }
         if self.accelerations_into(t, q, qd, accelerations).is_err() {
             // A singular mass matrix (far outside the model's range): let the integrator's
             // divergence check report it.
