@@ -35,6 +35,21 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
+/// [`lockstep_dots`] of N × N blocks: `out[a][b]` is block a·N + b with x.
+#[inline(always)]
+fn lockstep_dot_rows<const N: usize>(blocks: &[f64], x: &[f64]) -> [[f64; N]; N] {
+    let n = x.len();
+    let mut out = [[-0.0; N]; N];
+    for (k, xk) in x.iter().enumerate() {
+        for (a, row) in out.iter_mut().enumerate() {
+            for (b, o) in row.iter_mut().enumerate() {
+                *o += blocks[(a * N + b) * n + k] * xk;
+            }
+        }
+    }
+    out
+}
+
 /// The N dot products of the consecutive blocks of `blocks` (N blocks of x's length) with x,
 /// computed side by side: each is summed in index order from −0, as [`dot`] (`Iterator::sum`
 /// of f64 starts from −0), so each gives the same bits.
@@ -107,32 +122,35 @@ impl MultiModeSystem<'_> {
         let (qq, vv) = (qq.as_flattened(), vv.as_flattened());
         let mut matrix = [[0.0; N]; N];
         matrix.as_flattened_mut().copy_from_slice(&c.mass_kg[..n2]);
-        for a in 0..N {
-            let mut force = f * c.piezo_force_n_v[a] - self.damping_n_s_m[a] * qd[a];
-            force -= dot(&c.stiffness_n_m[a * N..(a + 1) * N], q);
-            force += f * dot(&c.piezo_quadratic_n_v_m2[a * n2..(a + 1) * n2], qq);
-            let rows = a * N * n2..(a + 1) * N * n2;
-            // C_abde q_d q_e for every b: the N dot products in lockstep (independent chains,
-            // each summed in its own order from −0, as `dot`'s `sum` does).
-            let mut cubic = lockstep_dots::<N>(&c.cubic_stiffness_n_m3[rows.clone()], qq);
-            if self.inertia_nonlinear {
-                // R_abde (q_d q̈_e + q̇_d q̇_e).
-                let r = &c.inertia_kg_m2[rows];
-                let inertial = lockstep_dots::<N>(r, vv);
-                let row = &mut matrix[a];
+        // Every dot product of the rows in lockstep (independent chains, each summed in its
+        // own order from −0, as `dot`'s `sum` does): K_a·q, P_a·qq, C_ab·qq and R_ab·vv.
+        let stiffness = lockstep_dots::<N>(&c.stiffness_n_m[..n2], q);
+        let quadratic = lockstep_dots::<N>(&c.piezo_quadratic_n_v_m2[..N * n2], qq);
+        let blocks = ..N * N * n2;
+        let mut cubic = lockstep_dot_rows::<N>(&c.cubic_stiffness_n_m3[blocks], qq);
+        if self.inertia_nonlinear {
+            // R_abde (q_d q̈_e + q̇_d q̇_e).
+            let r = &c.inertia_kg_m2[blocks];
+            let inertial = lockstep_dot_rows::<N>(r, vv);
+            for (a, row) in matrix.iter_mut().enumerate() {
                 for b in 0..N {
-                    cubic[b] += inertial[b];
-                    let r = &r[b * n2..(b + 1) * n2];
+                    cubic[a][b] += inertial[a][b];
+                    let r = &r[(a * N + b) * n2..(a * N + b + 1) * n2];
                     for d in 0..N {
-                        let qbd = q[b] * q[d];
+                        let qbd = qq[b * N + d];
                         for (m, r) in row.iter_mut().zip(&r[d * N..(d + 1) * N]) {
                             *m += r * qbd;
                         }
                     }
                 }
             }
+        }
+        for a in 0..N {
+            let mut force = f * c.piezo_force_n_v[a] - self.damping_n_s_m[a] * qd[a];
+            force -= stiffness[a];
+            force += f * quadratic[a];
             for b in 0..N {
-                force -= q[b] * cubic[b];
+                force -= q[b] * cubic[a][b];
             }
             out[a] = force;
         }
