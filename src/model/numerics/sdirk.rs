@@ -268,59 +268,75 @@ impl Sdirk4 {
                 *zv = v + h * *zv;
             }
             let t_stage = t + C[i] * h;
-            match guide {
-                Some(g) if g.len() == STAGES * n => guess.copy_from_slice(&g[i * n..(i + 1) * n]),
-                _ => {
+            let guided = guide
+                .filter(|g| g.len() == STAGES * n)
+                .map(|g| &g[i * n..(i + 1) * n]);
+            if guided.is_none() {
+                self.predict(i, h, &mut guess);
+            }
+            // A guided stage that does not converge is solved again from the predictor's
+            // guess: from a very close start the corrections can stall at the rounding floor
+            // of the residual, just above the tolerance, where another start's fall below it.
+            let attempts = 1 + usize::from(guided.is_some());
+            let mut converged = false;
+            for attempt in 0..attempts {
+                if attempt == 1 {
                     self.predict(i, h, &mut guess);
                 }
-            }
-            let acc = &mut self.stage_acceleration[i];
-            acc.copy_from_slice(&guess);
-            let mut converged = false;
-            let mut previous_correction = f64::INFINITY;
-            for _ in 0..self.settings.max_newton_iterations {
-                for (((v, q), (zv, zq)), a) in self
-                    .v
-                    .iter_mut()
-                    .zip(self.q.iter_mut())
-                    .zip(self.zv.iter().zip(&self.zq))
-                    .zip(acc.iter())
-                {
-                    *v = zv + hg * a;
-                    *q = zq + hg * *v;
+                let acc = &mut self.stage_acceleration[i];
+                match guided {
+                    Some(g) if attempt == 0 => acc.copy_from_slice(g),
+                    _ => acc.copy_from_slice(&guess),
                 }
-                sys.residual(t_stage, &self.q, &self.v, acc, &mut self.residual);
-                sys.solve_iteration(&self.factor, &mut self.residual);
-                self.stats.newton_iterations += 1;
-                let (mut correction, mut size) = (0.0f64, 0.0f64);
-                for (a, r) in acc.iter_mut().zip(&self.residual) {
-                    *a -= r;
-                    correction = correction.max(r.abs());
-                    size = size.max(a.abs());
+                let mut previous_correction = f64::INFINITY;
+                for _ in 0..self.settings.max_newton_iterations {
+                    for (((v, q), (zv, zq)), a) in self
+                        .v
+                        .iter_mut()
+                        .zip(self.q.iter_mut())
+                        .zip(self.zv.iter().zip(&self.zq))
+                        .zip(acc.iter())
+                    {
+                        *v = zv + hg * a;
+                        *q = zq + hg * *v;
+                    }
+                    sys.residual(t_stage, &self.q, &self.v, acc, &mut self.residual);
+                    sys.solve_iteration(&self.factor, &mut self.residual);
+                    self.stats.newton_iterations += 1;
+                    let (mut correction, mut size) = (0.0f64, 0.0f64);
+                    for (a, r) in acc.iter_mut().zip(&self.residual) {
+                        *a -= r;
+                        correction = correction.max(r.abs());
+                        size = size.max(a.abs());
+                    }
+                    if !(correction.is_finite() && size.is_finite()) {
+                        return Err(Error::Diverged {
+                            t_s: t,
+                            state: y.max_abs_coordinate(),
+                        });
+                    }
+                    // Stop when the correction, or the error still expected after it with the
+                    // observed contraction ρ (ρ/(1 − ρ) · correction), is below the tolerance.
+                    // ρ is known from the second correction on (the first has no predecessor).
+                    let rho = correction / previous_correction;
+                    let remaining = if previous_correction.is_finite() && rho < 1.0 {
+                        correction * rho / (1.0 - rho)
+                    } else {
+                        correction
+                    };
+                    if correction <= self.settings.newton_tolerance * size
+                        || remaining <= self.settings.newton_tolerance * size
+                    {
+                        converged = true;
+                        break;
+                    }
+                    previous_correction = correction;
                 }
-                if !(correction.is_finite() && size.is_finite()) {
-                    return Err(Error::Diverged {
-                        t_s: t,
-                        state: y.max_abs_coordinate(),
-                    });
-                }
-                // Stop when the correction, or the error still expected after it with the
-                // observed contraction ρ (ρ/(1 − ρ) · correction), is below the tolerance.
-                // ρ is known from the second correction on (the first has no predecessor).
-                let rho = correction / previous_correction;
-                let remaining = if previous_correction.is_finite() && rho < 1.0 {
-                    correction * rho / (1.0 - rho)
-                } else {
-                    correction
-                };
-                if correction <= self.settings.newton_tolerance * size
-                    || remaining <= self.settings.newton_tolerance * size
-                {
-                    converged = true;
+                if converged {
                     break;
                 }
-                previous_correction = correction;
             }
+            let acc = &self.stage_acceleration[i];
             if !converged {
                 return Err(Error::NotConverged {
                     what: "SDIRK4 stage equations (simplified Newton)",
