@@ -130,7 +130,7 @@ def main():
                             "stamp", "timings"], check=True, capture_output=True, text=True).stdout.strip()
     lines = [stamp, "",
              f"- Computing every figure, data file and fragment (`piezowing figures`, once built): "
-             f"{whole:.1f} s on {cores} cores (median of {args.repeat} runs).",
+             f"{whole:.2f} s on {cores} cores (median of {args.repeat} runs).",
              f"- The paper's outputs alone ({len(paper)} entries: Figs. 6-15, the frequency responses and "
              f"the headline report with its searches, ablation and register), in one run: "
              f"{paper_time:.2f} s; the rest is beyond the paper (continuation, N modes, the exact wing, "
