@@ -26,13 +26,17 @@ import sys
 import time
 
 OUTPUTS = ["data", "figures", "book/src/generated", "book/src/explorer"]
+# Written into the outputs by `make book`, not by `make figures` (and ignored by git on purpose):
+# a stress run after `make test` must not count it.
+BOOK_ONLY = ["book/src/generated/citation.md"]
 
 
 def git_status(ignored):
     cmd = ["git", "status", "--porcelain", "--untracked-files=all"]
     if ignored:
         cmd.append("--ignored")
-    return subprocess.run(cmd + ["--"] + OUTPUTS, capture_output=True, text=True, check=True).stdout
+    out = subprocess.run(cmd + ["--"] + OUTPUTS, capture_output=True, text=True, check=True).stdout
+    return "".join(line for line in out.splitlines(keepends=True) if line[3:].strip() not in BOOK_ONLY)
 
 
 def run_quiet(cmd):
