@@ -414,6 +414,28 @@ impl Context {
         )
     }
 
+    /// Whether a heavy cell has been computed (a test of the registry's declared reads).
+    pub fn is_computed(&self, (heavy, name): crate::schedule::HeavyCell) -> bool {
+        use crate::schedule::Heavy;
+        let Ok(i) = beyond::config_index(name) else {
+            return false;
+        };
+        let c = &self.beyond[i];
+        match heavy {
+            Heavy::Continuation => c.continuation.get().is_some(),
+            Heavy::ContinuationAllTerms => c.continuation_all_terms.get().is_some(),
+            Heavy::SlowSweep => c.sweep.get().is_some(),
+            Heavy::ExactAtDrive => c.exact_at_drive.get().is_some(),
+            Heavy::ExactConvergence => c.exact_convergence.get().is_some(),
+            Heavy::ExactResponse => c.exact_response.get().is_some(),
+            Heavy::ExactCalibrated => c.exact_calibrated.get().is_some(),
+            Heavy::ModesAtDrive => c.modes_at_drive.get().is_some(),
+            Heavy::ModesResponse { converged } => {
+                c.modes_response[usize::from(converged)].get().is_some()
+            }
+        }
+    }
+
     /// A wing configuration (`paper` or `consistent`), resolved once.
     pub fn variant(&self, name: &str) -> Result<&ResolvedVariant> {
         let cell = self.variants.get(name).ok_or_else(|| {

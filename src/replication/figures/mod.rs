@@ -34,21 +34,25 @@ pub struct Entry {
     /// Whether it reads the flight sweeps ([`Context::flight`]): a run that builds it
     /// computes those first, on every core ([`Context::warm_flight`]).
     pub uses_flight: bool,
-    /// The heavy cells of the context it reads: a run computes them as jobs of their own
-    /// ([`crate::schedule`]), beside the entries.
+    /// The heavy cells of the context it reads on the paper's files (a test checks that they
+    /// are exactly these): a run computes them as jobs of their own ([`crate::schedule`]),
+    /// beside the entries. On another wing file an entry may read one more (the model-forms
+    /// figure of a configuration that drops k3 draws the all-terms continuation too), which it
+    /// then computes itself, later.
     pub reads: &'static [HeavyCell],
 }
 
 const BOTH_AT_DRIVE: &[HeavyCell] = &[(ModesAtDrive, "paper"), (ModesAtDrive, "consistent")];
 
-/// The cells of one configuration's model-forms figures.
+/// The cells of one configuration's model-forms figures, and the all-terms continuation for
+/// one that drops k3 (`paper`).
 macro_rules! forms_reads {
-    ($c:literal) => {
+    ($c:literal $(, $extra:expr)?) => {
         &[
             (ExactAtDrive, $c),
             (ModesAtDrive, $c),
             (Continuation, $c),
-            (ContinuationAllTerms, $c),
+            $(($extra, $c),)?
             (ModesResponse { converged: false }, $c),
             (ModesResponse { converged: true }, $c),
             (ExactResponse, $c),
@@ -192,7 +196,7 @@ pub const REGISTRY: &[Entry] = &[
         what: "beyond the paper: cubic single mode vs N modes vs the exact wing, over voltage at the drive and over frequency at the highest voltage, `paper`",
         build: beyond::forms_paper,
         uses_flight: false,
-        reads: forms_reads!("paper"),
+        reads: forms_reads!("paper", ContinuationAllTerms),
     },
     Entry {
         name: "model_forms_consistent",
