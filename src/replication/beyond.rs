@@ -166,7 +166,7 @@ pub fn exact_calibrated(
         .then(|| voltages_v.iter().position(|&v| v == top))
         .flatten();
     // In order, on this thread: a cell's computation never waits on the thread pool (see
-    // `Context::warm`); the run computes the cells themselves in parallel.
+    // `crate::schedule`); the run computes the cells themselves in parallel.
     let at_voltages = voltages_v
         .iter()
         .map(|&v| {

@@ -55,14 +55,6 @@ impl Product {
         }
     }
 
-    /// Write it under `out`.
-    pub fn write(&self, out: &Path) -> Result<()> {
-        for file in self.stage(out)? {
-            file.commit()?;
-        }
-        Ok(())
-    }
-
     /// Write its files under `out` with temporary names ([`Staged`]): in place only once
     /// committed, removed if dropped.
     pub fn stage(&self, out: &Path) -> Result<Vec<Staged>> {

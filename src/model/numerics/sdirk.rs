@@ -81,6 +81,13 @@ const A: [[f64; STAGES]; STAGES] = [
     [25.0 / 24.0, -49.0 / 48.0, 125.0 / 16.0, -85.0 / 12.0, 0.25],
 ];
 
+/// The stage accelerations of step `step` in a guide of whole steps ([`Sdirk4::advance_guided`]):
+/// [`STAGES`] × `dof` values, or `None` past its end.
+pub fn step_guide(guide: Option<&[f64]>, step: usize, dof: usize) -> Option<&[f64]> {
+    let per_step = STAGES * dof;
+    guide.and_then(|g| g.get(step * per_step..(step + 1) * per_step))
+}
+
 /// Settings of the stage equations.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SdirkSettings {
@@ -385,15 +392,12 @@ impl Sdirk4 {
         h: f64,
         steps: usize,
     ) -> Result<()> {
-        for i in 0..steps {
-            self.step(sys, t0 + i as f64 * h, y, h)?;
-        }
-        Ok(())
+        self.advance_guided(sys, t0, y, h, steps, None, None)
     }
 
     /// [`Self::advance`] guided by a nearby trajectory's stage accelerations over the same
-    /// steps (`guide`: steps × [`STAGES`] × dof values, see [`Self::step_guided`]), recording
-    /// this one's into `record` (cleared first).
+    /// steps (`guide`: steps × [`STAGES`] × dof values, see [`Self::step_guided`]; ignored if
+    /// it has another length), recording this one's into `record` (cleared first).
     #[allow(clippy::too_many_arguments)]
     pub fn advance_guided(
         &mut self,
@@ -403,14 +407,15 @@ impl Sdirk4 {
         h: f64,
         steps: usize,
         guide: Option<&[f64]>,
-        record: &mut Vec<f64>,
+        mut record: Option<&mut Vec<f64>>,
     ) -> Result<()> {
-        let per_step = STAGES * self.dof;
-        let guide = guide.filter(|g| g.len() == steps * per_step);
-        record.clear();
+        let guide = guide.filter(|g| g.len() == steps * STAGES * self.dof);
+        if let Some(r) = record.as_deref_mut() {
+            r.clear();
+        }
         for i in 0..steps {
-            let g = guide.map(|g| &g[i * per_step..(i + 1) * per_step]);
-            self.step_guided(sys, t0 + i as f64 * h, y, h, g, Some(record))?;
+            let g = step_guide(guide, i, self.dof);
+            self.step_guided(sys, t0 + i as f64 * h, y, h, g, record.as_deref_mut())?;
         }
         Ok(())
     }

@@ -256,7 +256,7 @@ pub fn entry(name: &str) -> Result<&'static Entry> {
 /// Build the named entries (all when `names` is empty) in parallel; the products come back in
 /// registry order, so the result does not depend on the threads.
 pub fn build(ctx: &Context, names: &[String]) -> Result<Vec<(&'static str, Vec<Product>)>> {
-    build_reporting(ctx, names, &|_| {})
+    run(ctx, names, &|_| {}, |name, products| Ok((name, products)))
 }
 
 /// The entries [`build`] would build, in registry order.
@@ -268,20 +268,12 @@ pub fn selected(names: &[String]) -> Result<Vec<&'static Entry>> {
     }
 }
 
-/// [`build`], calling `done` with each entry's name as it is built (from the worker threads,
-/// in the order they finish: for a progress display).
-pub fn build_reporting(
-    ctx: &Context,
-    names: &[String],
-    done: &(dyn Fn(&'static str) + Sync),
-) -> Result<Vec<(&'static str, Vec<Product>)>> {
-    run(ctx, names, done, |name, products| Ok((name, products)))
-}
-
 /// Build the named entries (all when `names` is empty) and write their products under `out`;
 /// returns the files written. Each entry's files are written under temporary names by the
 /// core that built it, while the others build, and renamed onto their names only once every
 /// entry is built: a failed run leaves every previous file in place and no temporary.
+/// `done` is called with each entry's name as it is built (from the worker threads, in the
+/// order they finish: for a progress display).
 pub fn build_and_write(
     ctx: &Context,
     names: &[String],
@@ -374,18 +366,4 @@ fn remove_temporaries(out: &Path) {
     for dir in ["data", "figures", "book/src/generated", "book/src/explorer"] {
         remove_stale_temporaries(&out.join(dir));
     }
-}
-
-/// Write the products under `out`, after removing temporaries that killed runs left there.
-/// Nothing is written unless every entry was built.
-pub fn write(products: &[(&'static str, Vec<Product>)], out: &Path) -> Result<Vec<String>> {
-    remove_temporaries(out);
-    let mut written = vec![];
-    for (_, ps) in products {
-        for p in ps {
-            p.write(out)?;
-            written.extend(p.files());
-        }
-    }
-    Ok(written)
 }

@@ -417,15 +417,7 @@ pub fn svg_text(chart: &Chart) -> Result<String> {
     Ok(text)
 }
 
-/// Render `chart` to `<stem>.svg` and `<stem>.png`.
-pub fn render(chart: &Chart, stem: &Path) -> Result<()> {
-    for file in stage_render(chart, stem)? {
-        file.commit()?;
-    }
-    Ok(())
-}
-
-/// [`render`] under temporary names ([`Staged`]).
+/// Render `chart` to `<stem>.svg` and `<stem>.png` under temporary names ([`Staged`]).
 pub fn stage_render(chart: &Chart, stem: &Path) -> Result<Vec<Staged>> {
     let svg = stage_bytes(&stem.with_extension("svg"), svg_text(chart)?.as_bytes())?;
     let png = stage(&stem.with_extension("png"), |p| {

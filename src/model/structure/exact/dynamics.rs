@@ -25,7 +25,7 @@ use crate::numerics::dopri5::PhaseVector;
 use crate::numerics::linalg::{cholesky, cholesky_solve_in_place};
 use crate::numerics::math;
 use crate::numerics::periodic_orbit::{PeriodMap, Subspace};
-use crate::numerics::sdirk::{MechanicalSystem, Sdirk4, SdirkSettings, STAGES};
+use crate::numerics::sdirk::{step_guide, MechanicalSystem, Sdirk4, SdirkSettings};
 use crate::structure::exact::chain::LinkChain;
 
 /// How the SDIRK stage equations of the chain are solved (the same equations, the same
@@ -81,7 +81,8 @@ pub struct PeriodGuide {
 pub const GUIDE_DISTANCE: f64 = 1e-3;
 
 impl PeriodGuide {
-    /// The guesses for a period from `start`, if it lies within [`GUIDE_DISTANCE`].
+    /// The guesses for a period from `start`, if it lies within [`GUIDE_DISTANCE`] (never
+    /// after a start at rest: 0/0 is not within it).
     fn near(&self, start: &[f64]) -> Option<&[f64]> {
         let n = start.len() / 2;
         let distance = |range: std::ops::Range<usize>| {
@@ -178,13 +179,9 @@ impl ForcedChain<'_> {
         let mut out = Vec::with_capacity(self.steps_per_period + 1);
         out.push(y.clone());
         let last = self.last_period.borrow();
-        let guide = last
-            .as_ref()
-            .and_then(|g| g.near(state))
-            .filter(|g| g.len() == self.steps_per_period * STAGES * self.chain.links());
-        let per_step = STAGES * self.chain.links();
+        let guide = last.as_ref().and_then(|g| g.near(state));
         for i in 0..self.steps_per_period {
-            let g = guide.map(|g| &g[i * per_step..(i + 1) * per_step]);
+            let g = step_guide(guide, i, self.chain.links());
             integrator.step_guided(self, i as f64 * h, &mut y, h, g, None)?;
             out.push(y.clone());
         }
@@ -207,7 +204,7 @@ impl ForcedChain<'_> {
                 h,
                 self.steps_per_period,
                 last.as_ref().and_then(|g| g.near(&start)),
-                &mut record,
+                Some(&mut record),
             )?;
             let accelerations = std::mem::take(&mut record);
             if let Some(old) = last.replace(PeriodGuide {
