@@ -81,11 +81,16 @@ const A: [[f64; STAGES]; STAGES] = [
     [25.0 / 24.0, -49.0 / 48.0, 125.0 / 16.0, -85.0 / 12.0, 0.25],
 ];
 
-/// The stage accelerations of step `step` in a guide of whole steps ([`Sdirk4::advance_guided`]):
-/// [`STAGES`] × `dof` values, or `None` past its end.
-pub fn step_guide(guide: Option<&[f64]>, step: usize, dof: usize) -> Option<&[f64]> {
+/// A guide of whole steps ([`Sdirk4::advance_guided`]) if it holds `steps` steps of `dof`
+/// coordinates, and the [`STAGES`] × `dof` stage accelerations of each of its steps.
+pub fn step_guides(
+    guide: Option<&[f64]>,
+    steps: usize,
+    dof: usize,
+) -> impl Iterator<Item = Option<&[f64]>> {
     let per_step = STAGES * dof;
-    guide.and_then(|g| g.get(step * per_step..(step + 1) * per_step))
+    let guide = guide.filter(|g| g.len() == steps * per_step);
+    (0..steps).map(move |i| guide.map(|g| &g[i * per_step..(i + 1) * per_step]))
 }
 
 /// Settings of the stage equations.
@@ -392,12 +397,13 @@ impl Sdirk4 {
         h: f64,
         steps: usize,
     ) -> Result<()> {
-        self.advance_guided(sys, t0, y, h, steps, None, None)
+        self.advance_guided(sys, t0, y, h, steps, None, &mut Vec::new())
     }
 
     /// [`Self::advance`] guided by a nearby trajectory's stage accelerations over the same
     /// steps (`guide`: steps × [`STAGES`] × dof values, see [`Self::step_guided`]; ignored if
-    /// it has another length), recording this one's into `record` (cleared first).
+    /// it has another length, [`step_guides`]), recording this one's into `record` (cleared
+    /// first).
     #[allow(clippy::too_many_arguments)]
     pub fn advance_guided(
         &mut self,
@@ -407,15 +413,11 @@ impl Sdirk4 {
         h: f64,
         steps: usize,
         guide: Option<&[f64]>,
-        mut record: Option<&mut Vec<f64>>,
+        record: &mut Vec<f64>,
     ) -> Result<()> {
-        let guide = guide.filter(|g| g.len() == steps * STAGES * self.dof);
-        if let Some(r) = record.as_deref_mut() {
-            r.clear();
-        }
-        for i in 0..steps {
-            let g = step_guide(guide, i, self.dof);
-            self.step_guided(sys, t0 + i as f64 * h, y, h, g, record.as_deref_mut())?;
+        record.clear();
+        for (i, g) in step_guides(guide, steps, self.dof).enumerate() {
+            self.step_guided(sys, t0 + i as f64 * h, y, h, g, Some(record))?;
         }
         Ok(())
     }

@@ -25,7 +25,7 @@ use crate::numerics::dopri5::PhaseVector;
 use crate::numerics::linalg::{cholesky, cholesky_solve_in_place};
 use crate::numerics::math;
 use crate::numerics::periodic_orbit::{PeriodMap, Subspace};
-use crate::numerics::sdirk::{step_guide, MechanicalSystem, Sdirk4, SdirkSettings};
+use crate::numerics::sdirk::{step_guides, MechanicalSystem, Sdirk4, SdirkSettings};
 use crate::structure::exact::chain::LinkChain;
 
 /// How the SDIRK stage equations of the chain are solved (the same equations, the same
@@ -180,8 +180,7 @@ impl ForcedChain<'_> {
         out.push(y.clone());
         let last = self.last_period.borrow();
         let guide = last.as_ref().and_then(|g| g.near(state));
-        for i in 0..self.steps_per_period {
-            let g = step_guide(guide, i, self.chain.links());
+        for (i, g) in step_guides(guide, self.steps_per_period, self.chain.links()).enumerate() {
             integrator.step_guided(self, i as f64 * h, &mut y, h, g, None)?;
             out.push(y.clone());
         }
@@ -204,7 +203,7 @@ impl ForcedChain<'_> {
                 h,
                 self.steps_per_period,
                 last.as_ref().and_then(|g| g.near(&start)),
-                Some(&mut record),
+                &mut record,
             )?;
             let accelerations = std::mem::take(&mut record);
             if let Some(old) = last.replace(PeriodGuide {
