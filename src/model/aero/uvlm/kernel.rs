@@ -12,34 +12,93 @@ pub type Vec3 = [f64; 3];
 /// of vortex-lattice codes, Katz & Plotkin 2001, §10.4.5).
 pub const CORE_FRACTION: f64 = 1e-6;
 
-/// Straight vortex segments a → b with circulation Γ (m²/s), as structure-of-arrays so that
-/// the sum over segments vectorises: a, b − a, Γ.
+/// Segments per block of [`Segments`]: the lanes the segment loop computes side by side.
+const LANES: usize = 4;
+
+/// [`LANES`] segments, field by field: a start, b − a, the cut-off of |r1 × r2|²,
+/// (CORE_FRACTION |b − a|²)², and Γ. Unused lanes hold a zero segment, which induces
+/// nothing (its cross product is zero, never above its zero cut-off).
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+struct Block {
+    ax: [f64; LANES],
+    ay: [f64; LANES],
+    az: [f64; LANES],
+    dx: [f64; LANES],
+    dy: [f64; LANES],
+    dz: [f64; LANES],
+    cut: [f64; LANES],
+    gamma: [f64; LANES],
+}
+
+impl Block {
+    /// Each lane's velocity at `p` times 4π (Katz & Plotkin 2001, Eq. 10.115), in the form
+    /// with one division: (r1 × r2) Γ (|r1| + |r2|) / (|r1||r2| (|r1||r2| + r1·r2)).
+    #[inline(always)]
+    fn velocities(&self, p: Vec3) -> [[f64; LANES]; 3] {
+        // Every step is one operation on all lanes, so that each becomes vector
+        // instructions.
+        let r1x = lanes(|l| p[0] - self.ax[l]);
+        let r1y = lanes(|l| p[1] - self.ay[l]);
+        let r1z = lanes(|l| p[2] - self.az[l]);
+        let r2x = lanes(|l| r1x[l] - self.dx[l]);
+        let r2y = lanes(|l| r1y[l] - self.dy[l]);
+        let r2z = lanes(|l| r1z[l] - self.dz[l]);
+        let cx = lanes(|l| r1y[l] * r2z[l] - r1z[l] * r2y[l]);
+        let cy = lanes(|l| r1z[l] * r2x[l] - r1x[l] * r2z[l]);
+        let cz = lanes(|l| r1x[l] * r2y[l] - r1y[l] * r2x[l]);
+        let n1 = lanes(|l| (r1x[l] * r1x[l] + r1y[l] * r1y[l] + r1z[l] * r1z[l]).sqrt());
+        let n2 = lanes(|l| (r2x[l] * r2x[l] + r2y[l] * r2y[l] + r2z[l] * r2z[l]).sqrt());
+        let dot12 = lanes(|l| r1x[l] * r2x[l] + r1y[l] * r2y[l] + r1z[l] * r2z[l]);
+        let den = lanes(|l| n1[l] * n2[l] * (n1[l] * n2[l] + dot12[l]));
+        let f = lanes(|l| self.gamma[l] * (n1[l] + n2[l]) / den[l]);
+        // A select, not a branch: the discarded lane may hold a NaN (a point on the
+        // segment's line, or a zero segment).
+        let c2 = lanes(|l| cx[l] * cx[l] + cy[l] * cy[l] + cz[l] * cz[l]);
+        let f = lanes(|l| if c2[l] > self.cut[l] { f[l] } else { 0.0 });
+        [
+            lanes(|l| f[l] * cx[l]),
+            lanes(|l| f[l] * cy[l]),
+            lanes(|l| f[l] * cz[l]),
+        ]
+    }
+
+    /// Lane `l`'s velocity at `p` (m/s), 0 on its line: the influence-coefficient form
+    /// Γ/(4π) (r1 × r2)/|r1 × r2|² d · (r1/|r1| − r2/|r2|) (Katz & Plotkin 2001, Eq. 10.115).
+    fn lane_velocity(&self, l: usize, p: Vec3) -> Vec3 {
+        let r1 = [p[0] - self.ax[l], p[1] - self.ay[l], p[2] - self.az[l]];
+        let d = [self.dx[l], self.dy[l], self.dz[l]];
+        let r2 = sub(r1, d);
+        let c = cross(r1, r2);
+        let c2 = dot(c, c);
+        if c2 <= self.cut[l] {
+            return [0.0; 3];
+        }
+        let along = dot(d, r1) / dot(r1, r1).sqrt() - dot(d, r2) / dot(r2, r2).sqrt();
+        scale(c, 0.25 / std::f64::consts::PI * self.gamma[l] * along / c2)
+    }
+}
+
+/// One value per lane.
+#[inline(always)]
+fn lanes(f: impl Fn(usize) -> f64) -> [f64; LANES] {
+    std::array::from_fn(f)
+}
+
+/// Straight vortex segments a → b with circulation Γ (m²/s), in blocks of [`LANES`]
+/// stored field by field, so that the sum over segments runs several at a time (a single
+/// running sum cannot be vectorised without reordering it; [`LANES`] partial sums can).
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Segments {
-    ax: Vec<f64>,
-    ay: Vec<f64>,
-    az: Vec<f64>,
-    dx: Vec<f64>,
-    dy: Vec<f64>,
-    dz: Vec<f64>,
-    /// (CORE_FRACTION |b − a|²)² : the cut-off of |r1 × r2|².
-    cut: Vec<f64>,
-    gamma: Vec<f64>,
+    blocks: Vec<Block>,
+    len: usize,
 }
 
 impl Segments {
     /// No segments, room for `n`.
     pub fn with_capacity(n: usize) -> Self {
-        let v = || Vec::with_capacity(n);
         Self {
-            ax: v(),
-            ay: v(),
-            az: v(),
-            dx: v(),
-            dy: v(),
-            dz: v(),
-            cut: v(),
-            gamma: v(),
+            blocks: Vec::with_capacity(n.div_ceil(LANES)),
+            len: 0,
         }
     }
 
@@ -47,42 +106,39 @@ impl Segments {
     pub fn push(&mut self, a: Vec3, b: Vec3, gamma: f64) {
         let d = sub(b, a);
         let l2 = dot(d, d);
-        self.ax.push(a[0]);
-        self.ay.push(a[1]);
-        self.az.push(a[2]);
-        self.dx.push(d[0]);
-        self.dy.push(d[1]);
-        self.dz.push(d[2]);
-        self.cut.push((CORE_FRACTION * l2) * (CORE_FRACTION * l2));
-        self.gamma.push(gamma);
+        let lane = self.len % LANES;
+        if lane == 0 {
+            self.blocks.push(Block::default());
+        }
+        let block = self.blocks.last_mut().expect("a block was just pushed");
+        block.ax[lane] = a[0];
+        block.ay[lane] = a[1];
+        block.az[lane] = a[2];
+        block.dx[lane] = d[0];
+        block.dy[lane] = d[1];
+        block.dz[lane] = d[2];
+        block.cut[lane] = (CORE_FRACTION * l2) * (CORE_FRACTION * l2);
+        block.gamma[lane] = gamma;
+        self.len += 1;
     }
 
     pub fn clear(&mut self) {
-        for v in [
-            &mut self.ax,
-            &mut self.ay,
-            &mut self.az,
-            &mut self.dx,
-            &mut self.dy,
-            &mut self.dz,
-            &mut self.cut,
-            &mut self.gamma,
-        ] {
-            v.clear();
-        }
+        self.blocks.clear();
+        self.len = 0;
     }
 
     pub fn len(&self) -> usize {
-        self.gamma.len()
+        self.len
     }
 
     pub fn is_empty(&self) -> bool {
-        self.gamma.is_empty()
+        self.len == 0
     }
 
-    /// Set every circulation (a fresh unit set for influence coefficients).
+    /// Set one circulation (a fresh unit set for influence coefficients).
     pub fn set_gamma(&mut self, k: usize, gamma: f64) {
-        self.gamma[k] = gamma;
+        assert!(k < self.len, "segment {k} of {}", self.len);
+        self.blocks[k / LANES].gamma[k % LANES] = gamma;
     }
 
     /// The velocity (m/s) the segments induce at `p`: Biot–Savart of each straight segment,
@@ -93,41 +149,24 @@ impl Segments {
         v
     }
 
-    /// The velocities at two points in one pass over the segments (a point and its mirror).
+    /// The velocities at two points in one pass over the segments (a point and its mirror),
+    /// in [`LANES`] partial sums added up at the end.
     fn velocity_pair(&self, p: Vec3, q: Vec3) -> (Vec3, Vec3) {
-        let n = self.len();
-        let (ax, ay, az) = (&self.ax[..n], &self.ay[..n], &self.az[..n]);
-        let (dx, dy, dz) = (&self.dx[..n], &self.dy[..n], &self.dz[..n]);
-        let (cut, gamma) = (&self.cut[..n], &self.gamma[..n]);
-        let mut acc = [0.0f64; 6];
-        for k in 0..n {
-            for (side, pt) in [(0, p), (3, q)] {
-                let (r1x, r1y, r1z) = (pt[0] - ax[k], pt[1] - ay[k], pt[2] - az[k]);
-                let (r2x, r2y, r2z) = (r1x - dx[k], r1y - dy[k], r1z - dz[k]);
-                let cx = r1y * r2z - r1z * r2y;
-                let cy = r1z * r2x - r1x * r2z;
-                let cz = r1x * r2y - r1y * r2x;
-                let c2 = cx * cx + cy * cy + cz * cz;
-                let n1 = (r1x * r1x + r1y * r1y + r1z * r1z).sqrt();
-                let n2 = (r2x * r2x + r2y * r2y + r2z * r2z).sqrt();
-                let n12 = n1 * n2;
-                let den = n12 * (n12 + r1x * r2x + r1y * r2y + r1z * r2z);
-                // A select, not a branch, so that the loop vectorises; the discarded lane may
-                // hold a NaN (a point on the segment's line).
-                let f = if c2 > cut[k] {
-                    gamma[k] * (n1 + n2) / den
-                } else {
-                    0.0
-                };
-                acc[side] += f * cx;
-                acc[side + 1] += f * cy;
-                acc[side + 2] += f * cz;
+        let mut acc = [[0.0f64; LANES]; 6];
+        for block in &self.blocks {
+            let (u, v) = (block.velocities(p), block.velocities(q));
+            for l in 0..LANES {
+                for c in 0..3 {
+                    acc[c][l] += u[c][l];
+                    acc[c + 3][l] += v[c][l];
+                }
             }
         }
         let s = 0.25 / std::f64::consts::PI;
+        let total = |c: usize| s * acc[c].iter().sum::<f64>();
         (
-            [s * acc[0], s * acc[1], s * acc[2]],
-            [s * acc[3], s * acc[4], s * acc[5]],
+            [total(0), total(1), total(2)],
+            [total(3), total(4), total(5)],
         )
     }
 
@@ -135,21 +174,12 @@ impl Segments {
     /// segment): the columns of an influence matrix.
     pub fn each_velocity_with_image(&self, p: Vec3, out: &mut [Vec3]) {
         let q = reflect(p);
-        let s = 0.25 / std::f64::consts::PI;
-        for (k, o) in out.iter_mut().enumerate().take(self.len()) {
-            let one = |p: Vec3| {
-                let r1 = [p[0] - self.ax[k], p[1] - self.ay[k], p[2] - self.az[k]];
-                let d = [self.dx[k], self.dy[k], self.dz[k]];
-                let r2 = sub(r1, d);
-                let c = cross(r1, r2);
-                let c2 = dot(c, c);
-                if c2 <= self.cut[k] {
-                    return [0.0; 3];
-                }
-                let along = dot(d, r1) / dot(r1, r1).sqrt() - dot(d, r2) / dot(r2, r2).sqrt();
-                scale(c, s * self.gamma[k] * along / c2)
-            };
-            *o = add(one(p), reflect(one(q)));
+        for (k, o) in out.iter_mut().enumerate().take(self.len) {
+            let (block, l) = (&self.blocks[k / LANES], k % LANES);
+            *o = add(
+                block.lane_velocity(l, p),
+                reflect(block.lane_velocity(l, q)),
+            );
         }
     }
 
@@ -175,7 +205,7 @@ impl Segments {
 }
 
 /// Segment–point pairs below which one thread is faster than starting more.
-const PARALLEL_WORK: usize = 200_000;
+const PARALLEL_WORK: usize = 40_000;
 
 #[cfg(not(target_arch = "wasm32"))]
 fn thread_count(work: usize) -> usize {

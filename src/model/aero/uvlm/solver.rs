@@ -206,24 +206,37 @@ pub fn rigid_pair(
     s.validate()?;
     kinematics.validate()?;
     let mut run = Run::new(case, kinematics, s)?;
-    let total = s.cycles * s.steps_per_cycle;
-    // The loads of the last two cycles (the last one's alone with a single cycle): the
-    // answer averages the last, the change from the one before is its periodicity check.
-    let recorded = s.steps_per_cycle * s.cycles.min(2);
-    let mut history = Vec::with_capacity(recorded);
+    let (n, total) = (s.steps_per_cycle, s.cycles * s.steps_per_cycle);
+    // The answer averages the last cycle's loads at every step; the periodicity check
+    // compares the cycle before with it, both sampled every CHECK_STRIDE-th step (a
+    // trapezoidal mean of a smooth periodic signal, exact for its harmonics below
+    // n / (2 CHECK_STRIDE), at a quarter of the cost of the loads).
+    let first_recorded = total - n * s.cycles.min(2);
+    let mut before = vec![];
+    let mut last = Vec::with_capacity(n);
     for k in 0..total {
-        if let Some(load) = run.step(k, k >= total - recorded)? {
-            history.push(load);
+        let in_last = k >= total - n;
+        let sampled = k >= first_recorded && (k - first_recorded) % CHECK_STRIDE == 0;
+        if let Some(load) = run.step(k, in_last || sampled)? {
+            if in_last {
+                last.push(load);
+            } else {
+                before.push(load);
+            }
         }
     }
-    let last = history.split_off(history.len() - s.steps_per_cycle);
     let (lift, thrust) = cycle_mean(&last);
-    let change = (!history.is_empty()).then(|| {
-        let (l0, t0) = cycle_mean(&history);
-        (lift - l0).abs().max((thrust - t0).abs()) / crate::numerics::math::hypot(lift, thrust)
+    let change = (!before.is_empty()).then(|| {
+        let sampled: Vec<PairLoad> = last.iter().step_by(CHECK_STRIDE).copied().collect();
+        let (l1, t1) = cycle_mean(&sampled);
+        let (l0, t0) = cycle_mean(&before);
+        (l1 - l0).abs().max((t1 - t0).abs()) / crate::numerics::math::hypot(l1, t1)
     });
     finite(UvlmResult::new(lift, thrust, last, *s, change))
 }
+
+/// Every how many steps the cycle before the last is sampled for the periodicity check.
+const CHECK_STRIDE: usize = 4;
 
 /// The mean (lift, thrust) (N) of one cycle's loads.
 fn cycle_mean(loads: &[PairLoad]) -> (f64, f64) {
