@@ -128,6 +128,14 @@ fn a_heaving_plate_of_large_aspect_ratio_follows_theodorsen_and_garrick() {
     // Garrick (1936, NACA Report 567): C_T = 4π k² (h0/c)² (F² + G²).
     let ct = r.thrust_n / span / 0.5;
     let ct_t = 4.0 * PI * k * k * h0 * h0 * (f_c * f_c + g_c * g_c);
+    // Garrick: the power the plate puts into the air, C_P = 4π k² (h0/c)² F (so that the
+    // efficiency C_T/C_P is (F² + G²)/F); the pair's power is twice one wing's.
+    let cp = 2.0 * r.wing_mean_power_w / span / 0.5;
+    let cp_t = 4.0 * PI * k * k * h0 * h0 * f_c;
+    println!(
+        "heave k {k}: C_P {cp:.6} (Garrick {cp_t:.6}, {:+.1}%)",
+        (cp / cp_t - 1.0) * 100.0
+    );
     println!(
         "heave k {k}: lift amplitude {amp:.5} (Theodorsen {amp_t:.5}, {:+.1}%), phase {:.2} deg \
          ({:.2}), C_T {ct:.6} (Garrick {ct_t:.6}, {:+.1}%), peak LESP {:.3}",
@@ -141,6 +149,7 @@ fn a_heaving_plate_of_large_aspect_ratio_follows_theodorsen_and_garrick() {
     assert!((amp / amp_t - 1.0).abs() < 0.06, "{amp} {amp_t}");
     assert!((phase - phase_t).abs().to_degrees() < 4.0);
     assert!((ct / ct_t - 1.0).abs() < 0.12, "{ct} {ct_t}");
+    assert!((cp / cp_t - 1.0).abs() < 0.12, "{cp} {cp_t}");
 }
 
 fn paper_pair() -> PairCase {

@@ -1,6 +1,6 @@
-//! The loads: Kutta–Joukowski on every bound segment with the local velocity, the
-//! unsteady-Bernoulli term of each panel (Katz & Plotkin 2001, §13.12), and the leading-edge
-//! suction parameter of each spanwise strip (Ramesh et al. 2014, JFM 751, 500–538, §2).
+//! The loads: Kutta–Joukowski on every bound segment with the local velocity (the
+//! time-stepping solution adds the unsteady-Bernoulli term of each panel itself, Katz &
+//! Plotkin 2001, §13.12), and the leading-edge suction parameter of each spanwise strip (Ramesh et al. 2014, JFM 751, 500–538, §2).
 
 use super::kernel::{add, cross, scale, Vec3};
 use crate::error::Result;
@@ -15,21 +15,6 @@ pub fn kutta_joukowski(density: f64, segments: &[(Vec3, Vec3, f64)], velocities:
         f = add(f, scale(cross(*v, l), density * gamma));
     }
     f
-}
-
-/// ρ Σ (∂Γ/∂t) A n (N): the unsteady-Bernoulli part of the panels' pressure jump, with the
-/// ring circulations now and one step ago (m²/s), the step (s), the panel area (m²) and the
-/// panels' common normal.
-pub fn unsteady_term(
-    density: f64,
-    gamma: &[f64],
-    previous: &[f64],
-    dt: f64,
-    area: f64,
-    normal: Vec3,
-) -> Vec3 {
-    let rate: f64 = gamma.iter().zip(previous).map(|(g, p)| g - p).sum::<f64>() / dt;
-    scale(normal, density * rate * area)
 }
 
 /// The first lumped vortex of a flat plate of unit chord in unit stream at unit angle of

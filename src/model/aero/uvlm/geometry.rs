@@ -1,8 +1,8 @@
 //! The lattice of one flat rectangular wing (the right one of the pair): ring vortices with
 //! their leading segment on the panel's quarter chord and the collocation point at its three
 //! quarter chord, the last ring's trailing segment a quarter panel behind the trailing edge
-//! (Katz & Plotkin 2001, §12.3 and §13.12), in the wing's own frame, and its rigid rotation
-//! through the flapping angle about the root chord line (the x axis).
+//! (Katz & Plotkin 2001, §12.3 and §13.12), in the wing's own frame ([`super::motion`]
+//! places it in the body frame).
 
 use super::kernel::Vec3;
 
@@ -127,19 +127,6 @@ fn bound_segments(m: usize, n: usize) -> Vec<BoundSegment> {
     out
 }
 
-/// A point of the wing frame rotated through the flapping angle β (rad) about the root chord
-/// line: the right wing's tip rises for β > 0.
-pub fn flap(p: Vec3, beta_rad: f64) -> Vec3 {
-    let (s, c) = (libm::sin(beta_rad), libm::cos(beta_rad));
-    [p[0], c * p[1] - s * p[2], s * p[1] + c * p[2]]
-}
-
-/// The velocity (m/s) of the point `p` (body frame) of a wing turning at β̇ (rad/s) about
-/// the x axis: β̇ x̂ × p.
-pub fn flap_velocity(p: Vec3, beta_rate_rad_s: f64) -> Vec3 {
-    [0.0, -beta_rate_rad_s * p[2], beta_rate_rad_s * p[1]]
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,13 +149,5 @@ mod tests {
         assert_eq!(l.segments.iter().filter(|s| s.trailing_edge).count(), 4);
         let te = l.vertices[l.vertex(3, 0)][0];
         assert!((te - 0.01 * (1.0 + 0.25 / 3.0)).abs() < 1e-15);
-    }
-
-    #[test]
-    fn flapping_rotates_about_the_root_chord() {
-        let p = flap([0.003, 0.04, 0.0], 0.5);
-        assert!((p[1] - 0.04 * 0.5f64.cos()).abs() < 1e-15 && p[2] > 0.0 && p[0] == 0.003);
-        let v = flap_velocity(p, 2.0);
-        assert!(super::super::kernel::dot(v, p).abs() < 1e-15);
     }
 }

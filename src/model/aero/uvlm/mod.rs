@@ -12,7 +12,8 @@
 //! | file | content |
 //! |---|---|
 //! | [`kernel`] | Biot–Savart of straight segments in contiguous arrays, the mirror image |
-//! | [`geometry`] | the ring lattice of one wing, flapping about the root chord |
+//! | [`geometry`] | the ring lattice of one wing in its own frame |
+//! | [`motion`] | how the span moves: rigid flapping, a heave, the wing's own bending |
 //! | [`solver`] | the steady and the time-stepping solutions |
 //! | [`forces`] | Kutta–Joukowski loads, the unsteady term, the leading-edge suction parameter |
 //! | [`wake`] | the wake's segments; the far wake merged and interpolated on the wing |
@@ -20,6 +21,7 @@
 pub mod forces;
 pub mod geometry;
 pub mod kernel;
+pub mod motion;
 pub mod solver;
 pub mod wake;
 
@@ -28,7 +30,8 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::validity::{Validity, UVLM_CYCLE_CHANGE, UVLM_LEADING_EDGE_SUCTION};
 
-pub use solver::{rigid_pair, steady_pair};
+pub use motion::{Bending, Kinematics, SpanMotion, Station};
+pub use solver::{moving_pair, rigid_pair, steady_pair};
 
 /// The discretisation of a UVLM solution.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -101,79 +104,6 @@ impl UvlmSettings {
     }
 }
 
-/// How the rigid wing moves.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub enum Kinematics {
-    /// β = β₀ sin ωt about the root chord line (rad, Hz).
-    Flapping {
-        amplitude_rad: f64,
-        frequency_hz: f64,
-    },
-    /// h = h₀ sin ωt normal to the wing (m, Hz), for the Theodorsen/Garrick check.
-    Heaving { amplitude_m: f64, frequency_hz: f64 },
-}
-
-impl Kinematics {
-    /// A finite positive frequency, a flapping amplitude below 80° (the wing stays clear of
-    /// its image) and a finite heave.
-    pub fn validate(&self) -> Result<()> {
-        let f = self.frequency_hz();
-        if !(f > 0.0 && f.is_finite()) {
-            return Err(Error::invalid(
-                "flapping frequency (Hz)",
-                f.to_string(),
-                "must be finite and > 0",
-            ));
-        }
-        match *self {
-            Kinematics::Flapping { amplitude_rad, .. }
-                if !amplitude_rad.is_finite() || amplitude_rad.abs() >= 80f64.to_radians() =>
-            {
-                Err(Error::invalid(
-                    "flapping amplitude (deg)",
-                    amplitude_rad.to_degrees().to_string(),
-                    "must be finite and below 80 in magnitude",
-                ))
-            }
-            Kinematics::Heaving { amplitude_m, .. } if !amplitude_m.is_finite() => {
-                Err(Error::invalid(
-                    "heave amplitude (m)",
-                    amplitude_m.to_string(),
-                    "must be finite",
-                ))
-            }
-            _ => Ok(()),
-        }
-    }
-
-    pub fn frequency_hz(&self) -> f64 {
-        match *self {
-            Kinematics::Flapping { frequency_hz, .. }
-            | Kinematics::Heaving { frequency_hz, .. } => frequency_hz,
-        }
-    }
-
-    /// (β, β̇, h, ḣ) at time t (rad, rad/s, m, m/s).
-    pub fn pose(&self, t: f64) -> (f64, f64, f64, f64) {
-        let w = 2.0 * std::f64::consts::PI * self.frequency_hz();
-        let (s, c) = (libm::sin(w * t), libm::cos(w * t));
-        match *self {
-            Kinematics::Flapping { amplitude_rad, .. } => {
-                (amplitude_rad * s, amplitude_rad * w * c, 0.0, 0.0)
-            }
-            Kinematics::Heaving { amplitude_m, .. } => {
-                (0.0, 0.0, amplitude_m * s, amplitude_m * w * c)
-            }
-        }
-    }
-
-    /// Whether the wing pair's shape changes over the cycle (the mirror image then moves
-    /// against the wing, and the bound influence matrix with it).
-    pub fn changes_shape(&self) -> bool {
-        matches!(*self, Kinematics::Flapping { amplitude_rad, .. } if amplitude_rad != 0.0)
-    }
-}
-
 /// The wing pair in its flight: two flat rectangular wings root to root.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct PairCase {
@@ -225,6 +155,9 @@ pub struct PairLoad {
     pub thrust_n: f64,
     /// The largest |LESP| along the span at this instant.
     pub peak_lesp: f64,
+    /// The power one wing puts into the air (W): −Σ F · v over its segments' forces and
+    /// their points' velocities, zero for a wing at rest.
+    pub wing_power_w: f64,
 }
 
 /// A UVLM answer for the pair: the loads averaged over the last cycle (or steady), their
@@ -238,6 +171,9 @@ pub struct UvlmResult {
     /// max(|ΔL̄|, |ΔT̄|)/|(L̄, T̄)| between the means of the last two cycles (None for the
     /// steady lattice or a single cycle).
     pub cycle_change: Option<f64>,
+    /// The cycle-mean power one wing puts into the air (W): the work per cycle the air
+    /// takes from the wing's motion, over the period (zero for the steady lattice).
+    pub wing_mean_power_w: f64,
     pub history: Vec<PairLoad>,
     pub settings: UvlmSettings,
     pub validity: Validity,
@@ -255,6 +191,8 @@ impl UvlmResult {
         cycle_change: Option<f64>,
     ) -> Self {
         let peak_lesp = history.iter().map(|h| h.peak_lesp).fold(0.0, f64::max);
+        let wing_mean_power_w =
+            history.iter().map(|h| h.wing_power_w).sum::<f64>() / history.len().max(1) as f64;
         let mut checks = vec![UVLM_LEADING_EDGE_SUCTION.check(peak_lesp)];
         checks.extend(cycle_change.map(|c| UVLM_CYCLE_CHANGE.check(c)));
         Self {
@@ -262,6 +200,7 @@ impl UvlmResult {
             thrust_n,
             peak_lesp,
             cycle_change,
+            wing_mean_power_w,
             history,
             settings,
             validity: Validity::new(checks),

@@ -13,11 +13,12 @@
 
 use std::collections::VecDeque;
 
-use super::forces::{kutta_joukowski, leading_vortex_2d, peak_lesp, unsteady_term};
-use super::geometry::{flap, flap_velocity, BoundSegment, Lattice};
-use super::kernel::{add, dot, scale, sub, Segments, Vec3};
+use super::forces::{kutta_joukowski, leading_vortex_2d, peak_lesp};
+use super::geometry::{BoundSegment, Lattice};
+use super::kernel::{add, cross, dot, scale, sub, Segments, Vec3};
+use super::motion::{Kinematics, SpanMotion, SpanPose};
 use super::wake::{merged_far_wake, wake_segments, FarGrid};
-use super::{Kinematics, PairCase, PairLoad, UvlmResult, UvlmSettings};
+use super::{PairCase, PairLoad, UvlmResult, UvlmSettings};
 use crate::error::{Error, Result};
 
 /// A segment of an influence matrix: end points and the rings it belongs to (Γ[plus] − Γ[minus]).
@@ -91,16 +92,17 @@ impl Lu {
     }
 }
 
-/// The influence matrix A_ij = n · v_j(p_i) of unit rings (with the mirror image) at the
-/// collocation points `points` with normal `normal`, from segments tied to rings.
-fn influence(points: &[Vec3], normal: Vec3, segments: &[Influencer], rings: usize) -> Vec<f64> {
+/// The influence matrix A_ij = n_i · v_j(p_i) of unit rings (with the mirror image) at the
+/// collocation points `points` with normals `normals`, from segments tied to rings.
+fn influence(points: &[Vec3], normals: &[Vec3], segments: &[Influencer], rings: usize) -> Vec<f64> {
     let mut unit = Segments::with_capacity(segments.len());
     for (a, b, _, _) in segments {
         unit.push(*a, *b, 1.0);
     }
     let mut v = vec![[0.0; 3]; segments.len()];
     let mut m = vec![0.0; points.len() * rings];
-    for (i, p) in points.iter().enumerate() {
+    for (i, (p, normal)) in points.iter().zip(normals).enumerate() {
+        let normal = *normal;
         unit.each_velocity_with_image(*p, &mut v);
         let row = &mut m[i * rings..(i + 1) * rings];
         for ((_, _, plus, minus), vk) in segments.iter().zip(&v) {
@@ -151,7 +153,8 @@ pub fn steady_pair(case: &PairCase, s: &UvlmSettings) -> Result<UvlmResult> {
         segs.push((add(te[j + 1], far), add(te[j], far), Some(last(j)), None));
     }
     let normal = [0.0, 0.0, 1.0];
-    let a = influence(&lat.collocation, normal, &segs, lat.rings());
+    let normals = vec![normal; lat.rings()];
+    let a = influence(&lat.collocation, &normals, &segs, lat.rings());
     let rhs: Vec<f64> = lat.collocation.iter().map(|_| -dot(u, normal)).collect();
     let gamma = Lu::new(a, lat.rings())?.solve(&rhs);
     let mut all = Segments::with_capacity(segs.len());
@@ -176,6 +179,7 @@ pub fn steady_pair(case: &PairCase, s: &UvlmSettings) -> Result<UvlmResult> {
         lift_n: lift,
         thrust_n: thrust,
         peak_lesp: lesp,
+        wing_power_w: 0.0,
     };
     finite(UvlmResult::new(lift, thrust, vec![load], *s, None))
 }
@@ -194,18 +198,27 @@ fn finite(r: UvlmResult) -> Result<UvlmResult> {
     Ok(r)
 }
 
-/// The pair moving rigidly (`kinematics`) from an impulsive start at θa: time stepping of
-/// Katz & Plotkin (2001, §13.12) with a prescribed wake; lift and thrust averaged over the
-/// last of `s.cycles` cycles.
+/// The pair moving rigidly (`kinematics`): [`moving_pair`].
 pub fn rigid_pair(
     case: &PairCase,
     kinematics: &Kinematics,
     s: &UvlmSettings,
 ) -> Result<UvlmResult> {
+    moving_pair(case, kinematics, s)
+}
+
+/// The pair in `motion` from an impulsive start at θa: time stepping of Katz & Plotkin
+/// (2001, §13.12) with a prescribed wake; lift, thrust and the wing's power averaged over
+/// the last of `s.cycles` cycles.
+pub fn moving_pair(
+    case: &PairCase,
+    motion: &dyn SpanMotion,
+    s: &UvlmSettings,
+) -> Result<UvlmResult> {
     case.validate()?;
     s.validate()?;
-    kinematics.validate()?;
-    let mut run = Run::new(case, kinematics, s)?;
+    motion.validate()?;
+    let mut run = Run::new(case, motion, s)?;
     let (n, total) = (s.steps_per_cycle, s.cycles * s.steps_per_cycle);
     // The answer averages the last cycle's loads at every step; the periodicity check
     // compares the cycle before with it, both sampled every CHECK_STRIDE-th step (a
@@ -250,7 +263,7 @@ fn cycle_mean(loads: &[PairLoad]) -> (f64, f64) {
 /// The state of a time-stepping solution.
 struct Run<'a> {
     case: &'a PairCase,
-    kin: &'a Kinematics,
+    motion: &'a dyn SpanMotion,
     lat: Lattice,
     dt: f64,
     u: Vec3,
@@ -267,16 +280,28 @@ struct Run<'a> {
     /// The near wake's segments of this step.
     segments: Segments,
     near_rows: usize,
+    /// The bound segments' midpoints in the wing frame.
+    mids: Vec<Vec3>,
     /// The far-wake grid with the weights of the collocation points and of the bound
     /// segments' midpoints.
     far_colloc: FarGrid,
     far_mids: FarGrid,
 }
 
+/// The wing placed at one instant: its stations, ring vertices and collocation points in
+/// the body frame, each panel's normal and area (m²).
+struct Placed {
+    pose: SpanPose,
+    vertices: Vec<Vec3>,
+    colloc: Vec<Vec3>,
+    normals: Vec<Vec3>,
+    areas: Vec<f64>,
+}
+
 impl<'a> Run<'a> {
-    fn new(case: &'a PairCase, kin: &'a Kinematics, s: &'a UvlmSettings) -> Result<Self> {
+    fn new(case: &'a PairCase, motion: &'a dyn SpanMotion, s: &'a UvlmSettings) -> Result<Self> {
         let lat = lattice(case, s);
-        let phases = if kin.changes_shape() {
+        let phases = if motion.changes_shape() {
             s.steps_per_cycle
         } else {
             1
@@ -292,8 +317,8 @@ impl<'a> Run<'a> {
         let (y0, y1) = (case.root_gap_m, case.root_gap_m + case.length_m);
         Ok(Self {
             case,
-            kin,
-            dt: 1.0 / (kin.frequency_hz() * s.steps_per_cycle as f64),
+            motion,
+            dt: 1.0 / (motion.frequency_hz() * s.steps_per_cycle as f64),
             u: case.free_stream(),
             lu: (0..phases).map(|_| None).collect(),
             gamma: vec![0.0; rings],
@@ -306,39 +331,35 @@ impl<'a> Run<'a> {
             near_rows: s.near_wake_rows,
             far_colloc: FarGrid::new(x_max, y0, y1, &lat.collocation),
             far_mids: FarGrid::new(x_max, y0, y1, &mids),
+            mids,
             lat,
         })
     }
 
-    /// The body-frame position of a wing-frame point at (β, h).
-    fn place(p: Vec3, beta: f64, h: f64) -> Vec3 {
-        add(flap(p, beta), [0.0, 0.0, h])
+    /// The wing at time t (s).
+    fn placed(&self, t: f64) -> Result<Placed> {
+        let lat = &self.lat;
+        let dy = self.case.length_m / lat.spanwise as f64;
+        let pose = SpanPose::at(self.motion, self.case.root_gap_m, dy, lat.spanwise, t)?;
+        let strips: Vec<(Vec3, f64)> = (0..lat.spanwise).map(|j| pose.strip(j)).collect();
+        let chord_step = self.case.chord_m / lat.chordwise as f64;
+        let ring_strip = |r: usize| strips[r % lat.spanwise];
+        Ok(Placed {
+            vertices: lat.vertices.iter().map(|&p| pose.place(p)).collect(),
+            colloc: lat.collocation.iter().map(|&p| pose.place(p)).collect(),
+            normals: (0..lat.rings()).map(|r| ring_strip(r).0).collect(),
+            areas: (0..lat.rings())
+                .map(|r| chord_step * ring_strip(r).1)
+                .collect(),
+            pose,
+        })
     }
 
-    /// One step at t = k dt; the pair's loads if `loads`.
-    fn step(&mut self, k: usize, loads: bool) -> Result<Option<PairLoad>> {
-        let t = k as f64 * self.dt;
-        let (beta, beta_rate, h, h_rate) = self.kin.pose(t);
+    /// Shed: the wake moves with the free stream, the trailing edge now heads it, and the
+    /// newest ring carries the trailing-edge circulation of the step before; rows past the
+    /// kept wake are dropped.
+    fn shed(&mut self, k: usize, vertices: &[Vec3]) {
         let lat = &self.lat;
-        let vertices: Vec<Vec3> = lat
-            .vertices
-            .iter()
-            .map(|&p| Self::place(p, beta, h))
-            .collect();
-        let colloc: Vec<Vec3> = lat
-            .collocation
-            .iter()
-            .map(|&p| Self::place(p, beta, h))
-            .collect();
-        let normal = flap([0.0, 0.0, 1.0], beta);
-        let motion = |p: Vec3| {
-            add(
-                flap_velocity(sub(p, [0.0, 0.0, h]), beta_rate),
-                [0.0, 0.0, h_rate],
-            )
-        };
-        // Shed: the wake moves with the free stream, the trailing edge now heads it, and the
-        // newest ring carries the trailing-edge circulation of the step before.
         let drift = scale(self.u, self.dt);
         for row in self.wake.iter_mut() {
             for p in row.iter_mut() {
@@ -348,43 +369,50 @@ impl<'a> Run<'a> {
         self.wake
             .push_front(lat.trailing_edge().map(|v| vertices[v]).collect());
         if k > 0 {
-            let n = lat.spanwise;
             let last = lat.ring(lat.chordwise - 1, 0);
             self.wake_gamma
-                .push_front(self.gamma[last..last + n].to_vec());
+                .push_front(self.gamma[last..last + lat.spanwise].to_vec());
         }
         while self.wake_gamma.len() > self.max_rows {
             self.wake_gamma.pop_back();
             self.wake.pop_back();
         }
+    }
+
+    /// One step at t = k dt; the pair's loads if `loads`.
+    fn step(&mut self, k: usize, loads: bool) -> Result<Option<PairLoad>> {
+        let t = k as f64 * self.dt;
+        let w = self.placed(t)?;
+        self.shed(k, &w.vertices);
         let far = wake_on_grid(
             &mut self.wake,
             &mut self.wake_gamma,
             self.near_rows,
-            lat.spanwise,
+            self.lat.spanwise,
             &mut self.segments,
             &self.far_colloc,
-            beta,
-            h,
+            &w.pose,
         );
-        let mut v_wake = vec![[0.0; 3]; colloc.len()];
-        self.segments.velocities_with_image(&colloc, &mut v_wake);
+        let mut v_wake = vec![[0.0; 3]; w.colloc.len()];
+        self.segments.velocities_with_image(&w.colloc, &mut v_wake);
         if let Some(at_nodes) = &far {
             self.far_colloc.add_interpolated(at_nodes, &mut v_wake);
         }
-        let rhs: Vec<f64> = colloc
-            .iter()
-            .zip(&v_wake)
-            .map(|(p, w)| -dot(add(sub(self.u, motion(*p)), *w), normal))
+        let rhs: Vec<f64> = (0..w.colloc.len())
+            .map(|c| {
+                let motion = w.pose.velocity(self.lat.collocation[c]);
+                -dot(add(sub(self.u, motion), v_wake[c]), w.normals[c])
+            })
             .collect();
         let phase = k % self.lu.len();
         if self.lu[phase].is_none() {
+            let lat = &self.lat;
             let segs: Vec<Influencer> = lat
                 .segments
                 .iter()
-                .map(|b| (vertices[b.a], vertices[b.b], b.plus, b.minus))
+                .map(|b| (w.vertices[b.a], w.vertices[b.b], b.plus, b.minus))
                 .collect();
-            let a = influence(&colloc, normal, &segs, lat.rings());
+            let a = influence(&w.colloc, &w.normals, &segs, lat.rings());
             self.lu[phase] = Some(Lu::new(a, lat.rings())?);
         }
         let gamma = self.lu[phase]
@@ -395,7 +423,7 @@ impl<'a> Run<'a> {
         if !loads {
             return Ok(None);
         }
-        let f = self.loads(&vertices, normal, &motion, far.as_deref());
+        let (f, power) = self.loads(&w, far.as_deref());
         let (lift, thrust) = pair_loads(self.case, f);
         let n = self.lat.spanwise;
         Ok(Some(PairLoad {
@@ -408,19 +436,17 @@ impl<'a> Run<'a> {
                 self.case.chord_m,
                 self.unit_leading,
             ),
+            wing_power_w: power,
         }))
     }
 
-    /// The right wing's force (N, body frame): Kutta–Joukowski on each bound segment (the
-    /// trailing-edge ones net of the newest wake ring) plus the unsteady term.
-    fn loads(
-        &self,
-        vertices: &[Vec3],
-        normal: Vec3,
-        motion: &dyn Fn(Vec3) -> Vec3,
-        far: Option<&[Vec3]>,
-    ) -> Vec3 {
+    /// The right wing's force (N, body frame) and the power it puts into the air (W):
+    /// Kutta–Joukowski on each bound segment (the trailing-edge ones net of the newest wake
+    /// ring) plus the unsteady term of each panel, ρ (∂Γ/∂t) A n; the power is −Σ F · v
+    /// with each force's point moving with the wing.
+    fn loads(&self, w: &Placed, far: Option<&[Vec3]>) -> (Vec3, f64) {
         let lat = &self.lat;
+        let rho = self.case.density_kg_m3;
         let newest = self.wake_gamma.front();
         // The velocity comes from the bound segments with their own circulations and the
         // wake (whose newest row's leading segment lies on the trailing edge); the force on a
@@ -431,42 +457,42 @@ impl<'a> Run<'a> {
             .segments
             .iter()
             .map(|b| {
+                let (a, e) = (w.vertices[b.a], w.vertices[b.b]);
                 let g = net(&self.gamma, b);
-                all.push(vertices[b.a], vertices[b.b], g);
+                all.push(a, e, g);
                 let wake = match (b.trailing_edge, newest) {
-                    (true, Some(w)) => b.minus.map_or(0.0, |r| w[r % lat.spanwise]),
+                    (true, Some(row)) => b.minus.map_or(0.0, |r| row[r % lat.spanwise]),
                     _ => 0.0,
                 };
-                (vertices[b.a], vertices[b.b], g + wake)
+                (a, e, g + wake)
             })
             .collect();
-        let mids: Vec<Vec3> = loaded.iter().map(|(a, b, _)| midpoint(*a, *b)).collect();
-        let mut v = vec![[0.0; 3]; mids.len()];
-        all.velocities_with_image(&mids, &mut v);
+        let body_mids: Vec<Vec3> = loaded.iter().map(|(a, b, _)| midpoint(*a, *b)).collect();
+        let mut v = vec![[0.0; 3]; body_mids.len()];
+        all.velocities_with_image(&body_mids, &mut v);
         if let Some(at_nodes) = far {
             self.far_mids.add_interpolated(at_nodes, &mut v);
         }
-        let v: Vec<Vec3> = mids
-            .iter()
-            .zip(v)
-            .map(|(p, w)| add(sub(self.u, motion(*p)), w))
-            .collect();
-        let steady = kutta_joukowski(self.case.density_kg_m3, &loaded, &v);
-        let unsteady = unsteady_term(
-            self.case.density_kg_m3,
-            &self.gamma,
-            &self.previous,
-            self.dt,
-            lat.panel_area_m2,
-            normal,
-        );
-        add(steady, unsteady)
+        let (mut force, mut power) = ([0.0; 3], 0.0);
+        for (((a, b, g), induced), mid) in loaded.iter().zip(&v).zip(&self.mids) {
+            let wing = w.pose.velocity(*mid);
+            let air = add(sub(self.u, wing), *induced);
+            let f = scale(cross(air, sub(*b, *a)), rho * g);
+            force = add(force, f);
+            power -= dot(f, wing);
+        }
+        for r in 0..lat.rings() {
+            let rate = (self.gamma[r] - self.previous[r]) / self.dt;
+            let f = scale(w.normals[r], rho * rate * w.areas[r]);
+            force = add(force, f);
+            power -= dot(f, w.pose.velocity(lat.collocation[r]));
+        }
+        (force, power)
     }
 }
 
 /// The near wake's segments into `segments`, and the far wake's velocity (with its image) at
-/// the nodes of `grid` placed at (β, h), if there is a far wake (rows beyond `near`).
-#[allow(clippy::too_many_arguments)]
+/// the nodes of `grid` placed by `pose`, if there is a far wake (rows beyond `near`).
 fn wake_on_grid(
     wake: &mut VecDeque<Vec<Vec3>>,
     wake_gamma: &mut VecDeque<Vec<f64>>,
@@ -474,8 +500,7 @@ fn wake_on_grid(
     n: usize,
     segments: &mut Segments,
     grid: &FarGrid,
-    beta: f64,
-    h: f64,
+    pose: &SpanPose,
 ) -> Option<Vec<Vec3>> {
     let rows = wake.make_contiguous();
     let gamma = wake_gamma.make_contiguous();
@@ -492,7 +517,7 @@ fn wake_on_grid(
     let gamma_refs: Vec<&[f64]> = gr.iter().map(|g| g.as_slice()).collect();
     let mut far = Segments::with_capacity(row_refs.len() * (2 * n + 1));
     wake_segments(&mut far, &row_refs, &gamma_refs, n);
-    let nodes: Vec<Vec3> = grid.nodes.iter().map(|&p| Run::place(p, beta, h)).collect();
+    let nodes: Vec<Vec3> = grid.nodes.iter().map(|&p| pose.place(p)).collect();
     let mut at = vec![[0.0; 3]; nodes.len()];
     far.velocities_with_image(&nodes, &mut at);
     Some(at)
