@@ -180,7 +180,7 @@ impl SpanMotion for Bending<'_> {
                     let s = 0.5 * (a + b) + 0.5 * (b - a) * x;
                     let slope = self.shape.slope(s);
                     let v_slope = q * slope;
-                    if !(v_slope.abs() < 1.0) {
+                    if v_slope.is_nan() || v_slope.abs() >= 1.0 {
                         return Err(Error::NoSolution {
                             what: format!(
                                 "the bent wing's place: its slope |v′| = {:.3} at s = {:.2} mm reaches 1 (the wing would fold)",
