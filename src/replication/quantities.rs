@@ -103,6 +103,17 @@ pub enum Quantity {
     /// The structural damping ratio that, with the air's, gives the configuration's own
     /// tip (its ζ less the air's; none where the air alone damps more) (1).
     StructuralDampingWithAir(Volts),
+    /// The vortex-lattice pair's mean lift with each wing bending in its single mode at the
+    /// configuration's tip (g).
+    UvlmFlexibleLift(Volts),
+    /// Its mean thrust, inviscid (N).
+    UvlmFlexibleThrust(Volts),
+    /// The air's equivalent damping ratio of the single mode from the lattice's work on the
+    /// bending wing (1).
+    UvlmAirDamping(Volts),
+    /// The single mode's tip with the lattice's air damping added to the structural one, at
+    /// their fixed point (mm).
+    UvlmTipCoupled(Volts),
 }
 
 piezowing_model::choice! {
@@ -213,6 +224,10 @@ impl Quantity {
             AirDamping(v) => format!("air_damping_ratio_{}V", v.0),
             TipAmplitudeCoupled(v) => format!("tip_amplitude_{}V_coupled", v.0),
             StructuralDampingWithAir(v) => format!("structural_damping_ratio_with_air_{}V", v.0),
+            UvlmFlexibleLift(v) => format!("uvlm_flexible_{}V_lift_g", v.0),
+            UvlmFlexibleThrust(v) => format!("uvlm_flexible_{}V_thrust_n", v.0),
+            UvlmAirDamping(v) => format!("uvlm_air_damping_ratio_{}V", v.0),
+            UvlmTipCoupled(v) => format!("uvlm_tip_amplitude_{}V_coupled", v.0),
             DesignPayload(u) => format!("design_payload_{u}mps_g"),
         }
     }
@@ -257,16 +272,20 @@ impl Quantity {
             | TipAmplitudeExact(_)
             | TipAmplitudeModes(_)
             | TipAmplitudeExactCalibrated(_)
-            | TipAmplitudeCoupled(_) => "mm",
+            | TipAmplitudeCoupled(_)
+            | UvlmTipCoupled(_) => "mm",
             FlapAngle(_)
             | ThetaAtMaxLift(_)
             | FlapAngleExact(_)
             | ChordAngleExact(_)
             | FlapAngleExactCalibrated(_)
             | ChordAngleExactCalibrated(_) => "deg",
-            DampingExactCalibrated | AirDamping(_) | StructuralDampingWithAir(_) => "1",
-            Lift(..) | Payload(..) => "g",
-            Thrust(..) | ThrustAtAngle(..) => "N",
+            DampingExactCalibrated
+            | AirDamping(_)
+            | StructuralDampingWithAir(_)
+            | UvlmAirDamping(_) => "1",
+            Lift(..) | Payload(..) | UvlmFlexibleLift(_) => "g",
+            Thrust(..) | ThrustAtAngle(..) | UvlmFlexibleThrust(_) => "N",
             SpeedAtMaxLift(_) => "m/s",
             Design(d) => d.unit(),
             Uvlm(d) => d.unit(),
@@ -326,6 +345,9 @@ impl Quantity {
             ),
             ("_modes", TipAmplitudeModes, "tip_amplitude_"),
             ("_coupled", TipAmplitudeCoupled, "tip_amplitude_"),
+            ("_lift_g", UvlmFlexibleLift, "uvlm_flexible_"),
+            ("_thrust_n", UvlmFlexibleThrust, "uvlm_flexible_"),
+            ("_coupled", UvlmTipCoupled, "uvlm_tip_amplitude_"),
         ];
         for (suffix, make, prefix) in suffixed {
             if let Some(v) = key
@@ -336,8 +358,9 @@ impl Quantity {
                 return Some(make(v));
             }
         }
-        let one_voltage: [(&str, OneVoltage); 10] = [
+        let one_voltage: [(&str, OneVoltage); 11] = [
             ("air_damping_ratio_", AirDamping),
+            ("uvlm_air_damping_ratio_", UvlmAirDamping),
             (
                 "structural_damping_ratio_with_air_",
                 StructuralDampingWithAir,
@@ -436,6 +459,10 @@ mod tests {
             Quantity::AirDamping(v),
             Quantity::TipAmplitudeCoupled(v),
             Quantity::StructuralDampingWithAir(v),
+            Quantity::UvlmFlexibleLift(Volts(90)),
+            Quantity::UvlmFlexibleThrust(v),
+            Quantity::UvlmAirDamping(v),
+            Quantity::UvlmTipCoupled(Volts(90)),
         ];
         let design = <DesignQuantity as piezowing_model::choice::Choice>::ALL
             .iter()

@@ -1,26 +1,46 @@
 //! The vortex-lattice wing pair (issue 30) on the file's wing and flight: the pair without
-//! flapping, and rigid flapping β = β₀ sin ωt about the root chord line at the drive
-//! frequency, each answer with the verdict of the attached-flow check
-//! ([`piezowing_model::validity::UVLM_LEADING_EDGE_SUCTION`]).
+//! flapping; rigid flapping β = β₀ sin ωt about the root chord line at the drive frequency
+//! (the comparison with Ptera Software, which flaps rigid wings); each wing bending in its
+//! configuration's single mode at that configuration's tip (the motion the paper's
+//! structure gives); the air's damping of that bending from the lattice's work on the wing;
+//! and the tip with that damping in the structure. Every answer carries the verdict of the
+//! lattice's attached-flow and periodicity checks
+//! ([`piezowing_model::validity::UVLM_LEADING_EDGE_SUCTION`]), and the bending ones the
+//! structural verdict of the tip that drives them.
+
+use std::cell::RefCell;
 
 use piezowing_model::aero::flight::grams_force;
 use piezowing_model::aero::uvlm::{
-    rigid_pair, steady_pair, Kinematics, PairCase, UvlmResult, UvlmSettings,
+    moving_pair, rigid_pair, steady_pair, Bending, Kinematics, PairCase, UvlmResult, UvlmSettings,
 };
+use piezowing_model::aero::wing::equivalent_damping_ratio;
 use piezowing_model::error::{Error, Result};
-use piezowing_model::structure::model::DriveFrequency;
+use piezowing_model::motion::HarmonicCoordinate;
+use piezowing_model::numerics::roots::brent;
+use piezowing_model::structure::model::{DriveFrequency, StructuralModel};
+use piezowing_model::validity::Validity;
+use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 use rayon::prelude::*;
 
-use crate::context::CONFIGURATIONS;
+use crate::context::{Context, CONFIGURATIONS};
 use crate::inputs::case::Case;
-use crate::quantities::{Quantity, UvlmQuantity as U};
+use crate::inputs::targets::PaperTargets;
+use crate::quantities::{Quantity, UvlmQuantity as U, Volts};
 use crate::report::headline::{HeadlineValue, ValueKind};
 
-/// The amplitudes of the rigid-flapping cases (deg): the paper's quoted flapping angles at
-/// 90 and 120 V (Section 4), flown as rigid flapping about the root chord for the comparison
-/// with Ptera Software (issue 30's cases): kinematics of a comparison, not an input of the
-/// paper's model.
-pub const RIGID_AMPLITUDES_DEG: [f64; 2] = [31.0, 34.0];
+/// The rigid cases: the paper's flapping angle at each voltage (Section 4, a comparison
+/// target, read from the targets file) flown as rigid flapping, and the rows named after it.
+const RIGID_CASES: [(i64, U, U); 2] = [
+    (90, U::Rigid31Lift, U::Rigid31Thrust),
+    (120, U::Rigid34Lift, U::Rigid34Thrust),
+];
+
+/// Relative tolerance of the coupled tip's fixed point: a tenth of the lattice's own
+/// convergence in panels and steps (about 1%, `tests/uvlm.rs`).
+const COUPLED_TOLERANCE: f64 = 1e-3;
+/// Iterations of the coupled tip's root finder before it is called a failure.
+const COUPLED_ITERATIONS: usize = 30;
 
 /// The pair of the file: two wings of its substrate's length and width, root to root, in its
 /// flight (speed, θa) and air.
@@ -72,37 +92,275 @@ pub fn answer(
     .map_err(|e| e.context("the vortex-lattice pair"))
 }
 
-/// The `uvlm_*` rows of `data/beyond.csv` for each configuration (the pair's geometry and
-/// flight are the file's, shared by both): the steady lift, and lift and thrust of each rigid
-/// case, at the issue's mesh (24 × 8 panels a wing, 120 steps a cycle, two cycles).
-pub fn uvlm_rows(case: &Case) -> Result<Vec<HeadlineValue>> {
+/// The paper's flapping angle at `volts` (deg), the amplitude of a rigid case.
+fn quoted_flap_angle_deg(targets: &PaperTargets, volts: i64) -> Result<f64> {
+    let q = Quantity::FlapAngle(Volts(volts));
+    targets.get(q).map(|t| t.value).ok_or_else(|| {
+        Error::invalid(
+            format!("targets.{}", q.key()),
+            "absent",
+            "the vortex lattice's rigid case flies the paper's flapping angle",
+        )
+    })
+}
+
+/// The pair with each wing bending in `model`'s single mode φ (φ(l) = 1) at tip amplitude
+/// `tip_m` (m), q = a cos ωt at the drive.
+pub fn bending_answer(
+    pair: &PairCase,
+    model: &StructuralModel,
+    tip_m: f64,
+    settings: &UvlmSettings,
+) -> Result<UvlmResult> {
+    let motion = Bending {
+        shape: &model.mode,
+        coordinate: HarmonicCoordinate {
+            amplitude: tip_m,
+            omega_rad_s: model.drive_rad_s,
+        },
+    };
+    moving_pair(pair, &motion, settings).map_err(|e| {
+        e.context(format!(
+            "the vortex-lattice pair bending at a {:.2} mm tip",
+            tip_m * 1e3
+        ))
+    })
+}
+
+/// The air's equivalent damping ratio of `model`'s single mode from the lattice's work on
+/// the bending wing: one wing's mean input power over M ω_n ω² a².
+fn lattice_air_ratio(model: &StructuralModel, answer: &UvlmResult, tip_m: f64) -> Result<f64> {
+    equivalent_damping_ratio(
+        answer.wing_mean_power_w,
+        model.coefficients.modal_mass_kg,
+        model.coefficients.omega_rad_s,
+        model.drive_rad_s,
+        tip_m,
+    )
+}
+
+/// The bending pair of one configuration at one voltage.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FlexiblePair {
+    pub tip_m: f64,
+    pub answer: UvlmResult,
+    /// The lattice's and the structure's verdicts at the structural tip.
+    pub validity: Validity,
+    /// The air's equivalent damping ratio at the structural tip (1).
+    pub air_ratio: f64,
+}
+
+/// The tip with the lattice's air damping in the structure, and its verdict.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CoupledTip {
+    /// The fixed point a = A(ζ_s + ζ_air(a)) (m).
+    pub tip_m: f64,
+    pub validity: Validity,
+}
+
+/// Configuration `name`'s structure and the pair of the file.
+fn configuration<'c>(
+    ctx: &'c Context,
+    name: &str,
+) -> Result<(PairCase, &'c crate::resolve::ResolvedVariant)> {
+    let case = &ctx.inputs.wing;
+    let structure = ctx.variant(&case.aero()?.variant(name, &case.file)?.structure)?;
+    Ok((pair_case(case)?, structure))
+}
+
+/// The lattice's and the structure's verdicts of a bending answer at `tip_m` (m).
+fn bending_verdict(
+    model: &StructuralModel,
+    voltage_v: f64,
+    tip_m: f64,
+    answer: &UvlmResult,
+) -> Validity {
+    let structural =
+        structural_verdict(model, voltage_v, StructuralPoint::Single { tip_m }, vec![]);
+    Validity::inherit(&[&structural, &answer.validity], vec![])
+}
+
+/// Configuration `name` at `voltage_v` (V): its single-mode tip drives the bending pair.
+pub fn flexible_pair(
+    ctx: &Context,
+    name: &str,
+    voltage_v: f64,
+    settings: &UvlmSettings,
+) -> Result<FlexiblePair> {
+    let (pair, structure) = configuration(ctx, name)?;
+    let model = &structure.model;
+    let tip = structure.amplitude(voltage_v)?;
+    let answer = bending_answer(&pair, model, tip, settings)?;
+    Ok(FlexiblePair {
+        tip_m: tip,
+        validity: bending_verdict(model, voltage_v, tip, &answer),
+        air_ratio: lattice_air_ratio(model, &answer, tip)?,
+        answer,
+    })
+}
+
+/// The tip of configuration `name` at `voltage_v` (V) with the lattice's air damping added
+/// to the structural ratio: the root of A(ζ_s + ζ_air(a)) − a (Brent) between the tip with
+/// the air's ratio at the structural tip (`flexible`) and the structural tip.
+pub fn coupled_tip(
+    ctx: &Context,
+    name: &str,
+    voltage_v: f64,
+    flexible: &FlexiblePair,
+    settings: &UvlmSettings,
+) -> Result<CoupledTip> {
+    let (pair, structure) = configuration(ctx, name)?;
+    let model = &structure.model;
+    let tried: RefCell<Vec<(f64, UvlmResult)>> = RefCell::new(vec![]);
+    let failure = RefCell::new(None);
+    let residual = |a: f64| -> f64 {
+        let next = bending_answer(&pair, model, a, settings).and_then(|r| {
+            let z = lattice_air_ratio(model, &r, a)?;
+            tried.borrow_mut().push((a, r));
+            model
+                .with_damping(model.damping_ratio + z)
+                .amplitude(voltage_v)
+        });
+        match next {
+            Ok(next) => next - a,
+            Err(e) => {
+                failure.borrow_mut().get_or_insert(e);
+                f64::NAN
+            }
+        }
+    };
+    let low = model
+        .with_damping(model.damping_ratio + flexible.air_ratio)
+        .amplitude(voltage_v)?;
+    let root = brent(
+        "the tip with the lattice's air damping",
+        residual,
+        low,
+        flexible.tip_m,
+        COUPLED_TOLERANCE * flexible.tip_m,
+        COUPLED_ITERATIONS,
+    );
+    if let Some(e) = failure.into_inner() {
+        return Err(e.context(format!(
+            "the tip with the lattice's air damping at {voltage_v} V"
+        )));
+    }
+    let tip_m = root?;
+    let answer = match tried.into_inner().into_iter().find(|(a, _)| *a == tip_m) {
+        Some((_, r)) => r,
+        None => bending_answer(&pair, model, tip_m, settings)?,
+    };
+    Ok(CoupledTip {
+        tip_m,
+        validity: bending_verdict(model, voltage_v, tip_m, &answer),
+    })
+}
+
+/// The `uvlm_*` rows of `data/beyond.csv`: the steady lift and the rigid cases (the pair's
+/// geometry and flight are the file's, shared by both configurations), and for each
+/// configuration the bending pair at each comparison voltage, at the issue's mesh (24 × 8
+/// panels a wing, 120 steps a cycle, two cycles).
+pub fn uvlm_rows(ctx: &Context) -> Result<Vec<HeadlineValue>> {
+    let case = &ctx.inputs.wing;
     let pair = pair_case(case)?;
     let f = drive_hz(case)?;
     let s = UvlmSettings::default();
-    let cases: Vec<Option<f64>> = std::iter::once(None)
-        .chain(RIGID_AMPLITUDES_DEG.iter().map(|&a| Some(a)))
-        .collect();
-    let answers = cases
+    let mut amplitudes = vec![None];
+    for (volts, _, _) in RIGID_CASES {
+        amplitudes.push(Some(quoted_flap_angle_deg(&ctx.inputs.targets, volts)?));
+    }
+    let answers = amplitudes
         .par_iter()
         .map(|&a| answer(&pair, a, f, &s))
         .collect::<Result<Vec<_>>>()?;
-    let values = [
-        (U::SteadyLift, grams_force(answers[0].lift_n), 0),
-        (U::Rigid31Lift, grams_force(answers[1].lift_n), 1),
-        (U::Rigid31Thrust, answers[1].thrust_n, 1),
-        (U::Rigid34Lift, grams_force(answers[2].lift_n), 2),
-        (U::Rigid34Thrust, answers[2].thrust_n, 2),
-    ];
-    Ok(CONFIGURATIONS
+    let mut values = vec![(
+        Quantity::Uvlm(U::SteadyLift),
+        grams_force(answers[0].lift_n),
+        0,
+    )];
+    for (k, (_, lift, thrust)) in RIGID_CASES.iter().enumerate() {
+        let r = &answers[k + 1];
+        values.push((Quantity::Uvlm(*lift), grams_force(r.lift_n), k + 1));
+        values.push((Quantity::Uvlm(*thrust), r.thrust_n, k + 1));
+    }
+    let row = |quantity, config: &str, value, validity: &Validity| HeadlineValue {
+        quantity,
+        config: config.to_string(),
+        value,
+        kind: ValueKind::Beyond,
+        validity: Some(validity.clone()),
+    };
+    let mut rows: Vec<HeadlineValue> = CONFIGURATIONS
         .iter()
         .flat_map(|config| {
-            values.iter().map(|&(q, v, i)| HeadlineValue {
-                quantity: Quantity::Uvlm(q),
-                config: config.to_string(),
-                value: Some(v),
-                kind: ValueKind::Beyond,
-                validity: Some(answers[i].validity.clone()),
+            values
+                .iter()
+                .map(|&(q, v, i)| row(q, config, Some(v), &answers[i].validity))
+                .collect::<Vec<_>>()
+        })
+        .collect();
+    let points: Vec<(&str, f64)> = CONFIGURATIONS
+        .iter()
+        .flat_map(|c| ctx.comparison_voltages().into_iter().map(move |v| (*c, v)))
+        .collect();
+    let flexible = points
+        .par_iter()
+        .map(|&(name, v)| {
+            flexible_pair(ctx, name, v, &s).map_err(|e| {
+                e.context(format!(
+                    "the bending vortex-lattice pair of `{name}` at {v} V"
+                ))
             })
         })
-        .collect())
+        .collect::<Result<Vec<_>>>()?;
+    for (&(name, v), p) in points.iter().zip(&flexible) {
+        let volts = Volts::of(v);
+        let lift = grams_force(p.answer.lift_n);
+        rows.push(row(
+            Quantity::UvlmFlexibleLift(volts),
+            name,
+            Some(lift),
+            &p.validity,
+        ));
+        let thrust = p.answer.thrust_n;
+        rows.push(row(
+            Quantity::UvlmFlexibleThrust(volts),
+            name,
+            Some(thrust),
+            &p.validity,
+        ));
+        let air = p.air_ratio;
+        rows.push(row(
+            Quantity::UvlmAirDamping(volts),
+            name,
+            Some(air),
+            &p.validity,
+        ));
+    }
+    // The coupled tip (a root of about eight lattice solutions) at the lowest voltage whose
+    // tip the paper quotes (90 V, the calibration's): what it gives with the air in the
+    // damping.
+    let targets = &ctx.inputs.targets;
+    let first = ctx
+        .comparison_voltages()
+        .into_iter()
+        .find(|&v| targets.get(Quantity::TipAmplitude(Volts::of(v))).is_some());
+    let coupled = points
+        .iter()
+        .zip(&flexible)
+        .filter(|((_, v), _)| Some(*v) == first)
+        .collect::<Vec<_>>()
+        .par_iter()
+        .map(|((name, v), p)| Ok((*name, *v, coupled_tip(ctx, name, *v, p, &s)?)))
+        .collect::<Result<Vec<_>>>()?;
+    for (name, v, c) in coupled {
+        let tip = Some(c.tip_m * 1e3);
+        rows.push(row(
+            Quantity::UvlmTipCoupled(Volts::of(v)),
+            name,
+            tip,
+            &c.validity,
+        ));
+    }
+    Ok(rows)
 }

@@ -22,6 +22,7 @@ fn find(values: &[HeadlineValue], q: Quantity, config: &str) -> Option<HeadlineV
 pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<String> {
     let mut rows = vec![];
     let mut sentences = vec![];
+    let mut lattice_sentences = vec![];
     for name in CONFIGURATIONS {
         let variant = ctx.variant(name)?;
         let zeta = variant.model.damping_ratio;
@@ -37,6 +38,12 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
             };
             let tip_mm = variant.amplitude(v)? * 1e3;
             let air_ratio = air.value.unwrap_or(f64::NAN);
+            let lattice = find(beyond, Quantity::UvlmAirDamping(volts), name);
+            let lattice_tip = find(beyond, Quantity::UvlmTipCoupled(volts), name);
+            let value_and_verdict = |v: &Option<HeadlineValue>| match v {
+                Some(v) => [v.value.map_or("—".into(), fmt_sig), holds(v)],
+                None => ["—".into(), "—".into()],
+            };
             rows.push(vec![
                 format!("\"{name}\""),
                 format!("{}", volts.0),
@@ -48,6 +55,11 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
                 holds(&coupled),
                 left.value.map_or("none".into(), fmt_sig),
             ]);
+            rows.last_mut().expect("a row was just pushed").extend(
+                value_and_verdict(&lattice)
+                    .into_iter()
+                    .chain(value_and_verdict(&lattice_tip)),
+            );
             if first.is_none()
                 && ctx
                     .inputs
@@ -56,6 +68,20 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
                     .is_some()
             {
                 first = Some((volts.0, tip_mm, air_ratio, coupled.value, left.value));
+                if let (Some(z), Some(t)) = (
+                    lattice.and_then(|l| l.value),
+                    lattice_tip.and_then(|l| l.value),
+                ) {
+                    lattice_sentences.push(format!(
+                        "The vortex lattice, its wing bending in \"{name}\"'s mode at the same \
+                         tip, takes {} work from it: its ratio is {} ({} of DeLaurier's), and \
+                         its tip with both is {} mm.",
+                        if z < air_ratio { "less" } else { "more" },
+                        fmt_sig(z),
+                        fmt_sig(z / air_ratio),
+                        fmt_sig(t)
+                    ));
+                }
             }
         }
         if let Some((v, tip, air, coupled, left)) = first {
@@ -94,15 +120,24 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
         "tip with both (mm)",
         "holds",
         "structural ζ for the same tip",
+        "air's ζ, vortex lattice",
+        "holds",
+        "tip with the lattice's air (mm)",
+        "holds",
     ];
     Ok(format!(
-        "{}\n{}\n\nThe air's ζ is one wing's cycle-mean input power in DeLaurier's section model \
+        "{}\n{} {}\n\nThe air's ζ is one wing's cycle-mean input power in DeLaurier's section model \
          (dP_in = dN ḣ cos(θ − θa) + dF_X ḣ sin(θ − θa), over the span) over M ω_n ω² a², the \
          power the single mode's viscous term 2ζMω_n q̇ would dissipate at the same tip a; the \
-         tip with both is the fixed point a = A(ζ + ζ_air(a)). Data: `data/beyond.csv` \
-         (`air_damping_ratio_*`, `tip_amplitude_*_coupled`, \
-         `structural_damping_ratio_with_air_*`).\n",
+         tip with both is the fixed point a = A(ζ + ζ_air(a)). The vortex lattice's ζ is the same \
+         ratio of the power its loads take from the wing bending in the single mode (−Σ F · v \
+         over its segments and panels, one wing), and its tip with both the same fixed point, \
+         a root found by Brent's method to a thousandth of the tip, at the lowest voltage whose \
+         tip the paper quotes. Data: `data/beyond.csv` (`air_damping_ratio_*`, \
+         `tip_amplitude_*_coupled`, `structural_damping_ratio_with_air_*`, \
+         `uvlm_air_damping_ratio_*`, `uvlm_tip_amplitude_*_coupled`).\n",
         markdown_table(&header, &rows),
-        sentences.join(" ")
+        sentences.join(" "),
+        lattice_sentences.join(" ")
     ))
 }

@@ -230,7 +230,7 @@ pub fn build_beyond(ctx: &Context) -> Result<Vec<Product>> {
     );
     let (mut beyond, values) = (beyond?, values?);
     beyond.extend(timed("report: vortex lattice", || {
-        crate::uvlm::uvlm_rows(&ctx.inputs.wing)
+        crate::uvlm::uvlm_rows(ctx)
     })?);
     for name in CONFIGURATIONS {
         beyond.extend(timed(&format!("report: the air's damping {name}"), || {

@@ -18,9 +18,9 @@ fn find<'a>(values: &'a [HeadlineValue], q: Quantity, config: &str) -> Option<&'
         .find(|v| v.quantity == q && v.config == config)
 }
 
-/// "value" of a DeLaurier number scaled to the pair (`to_pair`), with "(**no**)" where its
-/// model does not hold; "—" where there is none.
-fn delaurier_cell(v: Option<&HeadlineValue>, to_pair: f64, scale: f64) -> String {
+/// "value" of a number scaled to the pair (`to_pair`) and in the table's unit (`scale`),
+/// plus `offset`, with "(**no**)" where its model does not hold; "—" where there is none.
+fn marked_cell(v: Option<&HeadlineValue>, to_pair: f64, scale: f64, offset: f64) -> String {
     match v.and_then(|v| v.value.map(|x| (v, x))) {
         None => "—".into(),
         Some((v, x)) => {
@@ -28,8 +28,17 @@ fn delaurier_cell(v: Option<&HeadlineValue>, to_pair: f64, scale: f64) -> String
                 Some(c) if !c.ok => " (**no**)",
                 _ => "",
             };
-            format!("{}{verdict}", fmt_sig(x * to_pair * scale))
+            format!("{}{verdict}", fmt_sig(x * to_pair * scale + offset))
         }
+    }
+}
+
+/// The bending lattice's counterpart of a DeLaurier number (lift or thrust at a voltage).
+fn bending_quantity(q: Quantity) -> Option<Quantity> {
+    match q {
+        Quantity::Lift(v, _) => Some(Quantity::UvlmFlexibleLift(v)),
+        Quantity::Thrust(v, _) => Some(Quantity::UvlmFlexibleThrust(v)),
+        _ => None,
     }
 }
 
@@ -68,11 +77,17 @@ pub fn aero_survival_markdown(
         let mut r = vec![label.to_string(), paper_cell];
         for (i, name) in CONFIGURATIONS.iter().enumerate() {
             r.push(match q {
-                Some(q) => delaurier_cell(find(values, q, name), to_pair[i], scale),
+                Some(q) => marked_cell(find(values, q, name), to_pair[i], scale, 0.0),
                 None => fmt_sig(still[i] * to_pair[i]),
             });
         }
         r.extend(uvlm_cells(beyond, uq, scale));
+        for name in CONFIGURATIONS {
+            let bending = q.and_then(bending_quantity);
+            r.push(bending.map_or("—".into(), |b| {
+                marked_cell(find(beyond, b, name), 1.0, scale, 0.0)
+            }));
+        }
         rows.push(r);
     };
     let quoted = |q: Quantity| paper(q).map_or("—".into(), fmt_sig);
@@ -128,6 +143,10 @@ pub fn aero_survival_markdown(
             .map_or("—".into(), |l| fmt_sig(l - weight)),
     );
     payload.push(lattice.map_or("—".into(), holds));
+    for name in CONFIGURATIONS {
+        let bending = find(beyond, Quantity::UvlmFlexibleLift(Volts(120)), name);
+        payload.push(marked_cell(bending, 1.0, 1.0, -weight));
+    }
     rows.push(payload);
     let header: Vec<String> = ["number (the pair)".to_string(), "the paper".to_string()]
         .into_iter()
@@ -136,6 +155,11 @@ pub fn aero_survival_markdown(
             "vortex lattice, rigid (±31° at 90 V, ±34° at 120 V)".to_string(),
             "vortex lattice holds".to_string(),
         ])
+        .chain(
+            CONFIGURATIONS
+                .iter()
+                .map(|n| format!("vortex lattice, bending in `{n}`'s mode at its tip")),
+        )
         .collect();
     let header: Vec<&str> = header.iter().map(String::as_str).collect();
     Ok(format!(
@@ -144,7 +168,10 @@ pub fn aero_survival_markdown(
          lattice's two plates root to root (inviscid: no skin friction). The DeLaurier columns \
          fly each configuration's own tip at that voltage; the vortex lattice flies the \
          paper's quoted flapping angles as rigid flapping about the root chord at the drive \
-         frequency. \"(**no**)\": the DeLaurier number's model does not hold there. The payload \
+         frequency, and bending: each wing in its configuration's single mode at that \
+         configuration's tip at the voltage (the structure's motion, inextensible). \"(**no**)\": \
+         the number's model does not hold there (for the bending lattice, the structure's or the \
+         lattice's checks). The payload \
          is the pair's lift less the pair's weight, {} g; the paper's column reads its lift \
          both ways (one wing's, as the paper says, and the pair's, as its Eq. 24 computes). \
          Data: `data/beyond.csv` (`uvlm_*`), `data/headline.csv`.\n",
