@@ -282,3 +282,116 @@ fn a_pair_at_rest_lifts_as_its_steady_lattice_and_flapping_fails_the_suction_che
     );
     assert!(flap.thrust_n > 0.0 && steady.thrust_n < 0.0);
 }
+
+/// φ(s) = s: DeLaurier's wing in rigid rotation about the root (q = tan β).
+struct RootRotation(f64);
+
+impl piezowing_model::motion::SpanwiseShape for RootRotation {
+    fn deflection(&self, s: f64) -> f64 {
+        s
+    }
+    fn slope(&self, _: f64) -> f64 {
+        1.0
+    }
+    fn length_m(&self) -> f64 {
+        self.0
+    }
+}
+
+/// DeLaurier's (1993) strip model of one wing pair in rigid rotation about the root: mean
+/// (lift, thrust) of the pair (N), attached flow, no skin friction, 40 Gauss strips.
+fn delaurier_pair(case: &PairCase, beta0: f64, omega: f64) -> (f64, f64) {
+    use piezowing_model::aero::delaurier::{AeroConstants, SkinFriction};
+    use piezowing_model::aero::options::{
+        AeroOptions, AspectRatio, DihedralModel, PlungeModel, SpanIntegral, SpanModel,
+        SpanSampling, StripRule,
+    };
+    use piezowing_model::aero::wing::{wing_cycle_average_fixed, WingCase};
+    let constants = AeroConstants {
+        separated_flow: false,
+        skin_friction: SkinFriction::None,
+        air_density_kg_m3: case.density_kg_m3,
+        ..AeroConstants::default()
+    };
+    let options = AeroOptions {
+        span_model: SpanModel::StripIntegration,
+        plunge_model: PlungeModel::Modal,
+        dihedral_model: DihedralModel::LocalSlope,
+        span_integral: SpanIntegral::OneWing,
+        separated_flow: false,
+        aspect_ratio: AspectRatio::Pair,
+    };
+    let sampling = SpanSampling {
+        section_fraction: 0.75,
+        strips: 40,
+        strip_rule: StripRule::GaussLegendre,
+    };
+    let wing = WingCase {
+        free_stream_m_s: case.speed_m_s,
+        omega_rad_s: omega,
+        amplitude: beta0.tan(),
+        theta_a_rad: case.theta_a_rad,
+        chord_m: case.chord_m,
+        aspect_ratio: 2.0 * case.length_m / case.chord_m,
+    };
+    let shape = RootRotation(case.length_m);
+    let a = wing_cycle_average_fixed(&constants, &options, &sampling, &shape, &wing, 64).unwrap();
+    (2.0 * a.mean_lift_n, 2.0 * a.mean_thrust_n)
+}
+
+#[test]
+fn delaurier_and_the_lattice_agree_in_their_shared_limit() {
+    // Attached flow (the lattice's LESP below its critical value), no friction, large
+    // aspect ratio: a pair flapping about the root at k = 0.3 with the tip plunging a tenth
+    // of the chord, θa = 0. Strip theory neglects the wake's spanwise variation, an error
+    // of order 1/A: DeLaurier's thrust exceeds the lattice's by a gap that halves as the
+    // aspect ratio doubles.
+    let (k, w) = (0.3, 0.6); // U = c = 1, ω = 2kU/c
+    let s = UvlmSettings {
+        chordwise: 4,
+        spanwise: 32,
+        steps_per_cycle: 40,
+        cycles: 3,
+        wake_cycles: 3.0,
+        ..UvlmSettings::default()
+    };
+    let mut gaps = vec![];
+    for ar in [16.0, 32.0, 64.0] {
+        let case = plate(ar, 0.0);
+        let beta0 = 0.1 / case.length_m;
+        let kin = Kinematics::Flapping {
+            amplitude_rad: beta0,
+            frequency_hz: w / (2.0 * PI),
+        };
+        let lattice = rigid_pair(&case, &kin, &s).unwrap();
+        let (_, thrust) = delaurier_pair(&case, beta0, w);
+        let gap = thrust / lattice.thrust_n - 1.0;
+        println!(
+            "shared limit, A = {ar}, k = {k}: thrust {thrust:.4e} (lattice {:.4e}, {:+.1}%), \
+             lattice LESP {:.3}",
+            lattice.thrust_n,
+            gap * 100.0,
+            lattice.peak_lesp
+        );
+        // Attached flow; the cycle change of so small a thrust (a few per cent) is the
+        // start's, and the same at every aspect ratio.
+        assert!(lattice.peak_lesp < 0.11, "{}", lattice.validity.summary());
+        gaps.push(gap);
+    }
+    assert!(
+        gaps[0] > gaps[1] && gaps[1] > gaps[2] && gaps[2] > 0.0,
+        "{gaps:?}"
+    );
+    assert!(gaps[2] < 0.08 && gaps[1] / gaps[2] > 1.6, "{gaps:?}");
+    // The steady lift at θa = 4°, A = 64: DeLaurier's Jones factor A/(2 + A) against the
+    // lattice (a few per cent low at four chordwise panels, as the lift-slope test shows).
+    let case = plate(64.0, 4f64.to_radians());
+    let lattice = steady_pair(&case, &s).unwrap();
+    let (lift, _) = delaurier_pair(&case, 0.0, w);
+    println!(
+        "shared limit, A = 64, steady: lift {lift:.4} (lattice {:.4}, {:+.1}%)",
+        lattice.lift_n,
+        (lift / lattice.lift_n - 1.0) * 100.0
+    );
+    assert!((lift / lattice.lift_n - 1.0).abs() < 0.05);
+}
