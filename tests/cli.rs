@@ -233,6 +233,59 @@ fn uvlm_gives_the_pair_at_rest_and_flapping_with_their_verdicts() {
 }
 
 #[test]
+fn uvlm_bends_the_wing_in_its_configurations_mode_with_both_verdicts() {
+    let coarse = [
+        "--chordwise",
+        "2",
+        "--spanwise",
+        "6",
+        "--steps-per-cycle",
+        "30",
+    ];
+    let run = |extra: &[&str]| {
+        let mut args = vec!["uvlm", "--bending", "--json"];
+        args.extend(coarse);
+        args.extend(extra);
+        json(&args)
+    };
+    let v = run(&["--voltage", "90"]);
+    let r = &v["results"][0];
+    assert_eq!(r["motion"], "bending", "{r}");
+    assert_eq!(r["configuration"], "paper", "{r}");
+    // `paper` is calibrated to the paper's 24 mm at 90 V.
+    assert!(
+        (r["tip_amplitude_m"].as_f64().unwrap() - 0.024).abs() < 1e-6,
+        "{r}"
+    );
+    let air = r["air_damping_ratio"].as_f64().unwrap();
+    assert!(air > 0.02 && air < 0.5, "{r}");
+    assert!(r["wing_mean_power_w"].as_f64().unwrap() > 0.0, "{r}");
+    let names: Vec<&str> = r["validity"]["checks"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    for name in ["drive_field_over_coercive", "uvlm_leading_edge_suction"] {
+        assert!(names.contains(&name), "{names:?}");
+    }
+    // Without --voltage, one row a voltage of the file; another configuration's tip.
+    let all = run(&["--variant", "consistent"]);
+    let rows = all["results"].as_array().unwrap();
+    assert!(rows.len() > 1, "{all}");
+    assert!(rows.iter().all(|r| r["configuration"] == "consistent"));
+    for bad in [
+        &["uvlm", "--bending", "--voltage", "1e7"][..],
+        &["uvlm", "--bending", "--variant", "nonsense"],
+        &["uvlm", "--bending", "--flap-amplitude-deg", "20"],
+    ] {
+        let out = piezowing(bad);
+        assert_eq!(out.status.code(), Some(2), "{bad:?}: {}", stderr(&out));
+        assert!(!stderr(&out).contains("panicked"), "{bad:?}");
+    }
+}
+
+#[test]
 fn uvlm_refuses_bad_meshes_and_amplitudes_with_exit_2() {
     let cases: [&[&str]; 4] = [
         &["uvlm", "--chordwise", "0"],

@@ -48,6 +48,13 @@ pub struct UvlmArgs {
     /// Rigid flapping amplitude β0 (deg), β = β0 sin ωt; 0: the pair at rest (steady lattice).
     #[arg(long, default_value_t = 0.0)]
     pub flap_amplitude_deg: f64,
+    /// Each wing bends in the configuration's single mode (--variant) at its tip at each
+    /// voltage (--voltage, or the file's), at the drive: the structure's own motion.
+    #[arg(long, conflicts_with_all = ["flap_amplitude_deg", "frequency_hz"])]
+    pub bending: bool,
+    /// Voltage amplitude (V) of the bending wing: sets drive.voltages.
+    #[arg(long, requires = "bending")]
+    pub voltage: Option<f64>,
     /// Flapping frequency (Hz); default: the file's drive frequency.
     #[arg(long)]
     pub frequency_hz: Option<f64>,
@@ -181,12 +188,15 @@ pub enum Command {
         #[command(flatten)]
         form: ModelFormArgs,
     },
-    /// Beyond the paper: the unsteady vortex lattice of the wing pair (issue 30), at rest or
-    /// in rigid flapping about the root chord, inviscid, with the attached-flow verdict.
+    /// Beyond the paper: the unsteady vortex lattice of the wing pair (issue 30), at rest, in
+    /// rigid flapping about the root chord or bending in its single mode, inviscid, with the
+    /// attached-flow verdict.
     #[command(allow_negative_numbers = true)]
     Uvlm {
         #[command(flatten)]
         inputs: InputArgs,
+        #[command(flatten)]
+        config: ConfigArgs,
         #[command(flatten)]
         uvlm: UvlmArgs,
     },

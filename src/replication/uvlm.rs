@@ -129,7 +129,7 @@ pub fn bending_answer(
 
 /// The air's equivalent damping ratio of `model`'s single mode from the lattice's work on
 /// the bending wing: one wing's mean input power over M ω_n ω² a².
-fn lattice_air_ratio(model: &StructuralModel, answer: &UvlmResult, tip_m: f64) -> Result<f64> {
+pub fn lattice_air_ratio(model: &StructuralModel, answer: &UvlmResult, tip_m: f64) -> Result<f64> {
     equivalent_damping_ratio(
         answer.wing_mean_power_w,
         model.coefficients.modal_mass_kg,

@@ -103,7 +103,11 @@ pub fn validity_lines(v: &Validity) -> String {
 pub fn execute(cli: Cli) -> Result<()> {
     let json = cli.json;
     match cli.command {
-        Command::Uvlm { inputs, uvlm } => uvlm::run(json, &inputs, &uvlm),
+        Command::Uvlm {
+            inputs,
+            config,
+            uvlm,
+        } => uvlm::run(json, &inputs, &config, &uvlm),
         Command::Structure {
             inputs,
             config,

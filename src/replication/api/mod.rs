@@ -25,6 +25,7 @@ pub mod map;
 pub mod response;
 pub mod sensitivity;
 pub mod structure;
+pub mod uvlm;
 
 use std::path::PathBuf;
 
