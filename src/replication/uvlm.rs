@@ -337,7 +337,7 @@ pub fn uvlm_rows(ctx: &Context) -> Result<Vec<HeadlineValue>> {
             &p.validity,
         ));
     }
-    // The coupled tip (a root of about eight lattice solutions) at the lowest voltage whose
+    // The coupled tip (a root found on several lattice solutions) at the lowest voltage whose
     // tip the paper quotes (90 V, the calibration's): what it gives with the air in the
     // damping.
     let targets = &ctx.inputs.targets;
