@@ -114,6 +114,11 @@ pub enum Quantity {
     /// The single mode's tip with the lattice's air damping added to the structural one, at
     /// their fixed point (mm).
     UvlmTipCoupled(Volts),
+    /// The vortex-lattice pair's mean lift with each wing moving as the geometrically exact
+    /// wing's chain does over its steady cycle (g).
+    UvlmExactLift(Volts),
+    /// Its mean thrust, inviscid (N).
+    UvlmExactThrust(Volts),
 }
 
 piezowing_model::choice! {
@@ -228,6 +233,8 @@ impl Quantity {
             UvlmFlexibleThrust(v) => format!("uvlm_flexible_{}V_thrust_n", v.0),
             UvlmAirDamping(v) => format!("uvlm_air_damping_ratio_{}V", v.0),
             UvlmTipCoupled(v) => format!("uvlm_tip_amplitude_{}V_coupled", v.0),
+            UvlmExactLift(v) => format!("uvlm_exact_{}V_lift_g", v.0),
+            UvlmExactThrust(v) => format!("uvlm_exact_{}V_thrust_n", v.0),
             DesignPayload(u) => format!("design_payload_{u}mps_g"),
         }
     }
@@ -284,8 +291,8 @@ impl Quantity {
             | AirDamping(_)
             | StructuralDampingWithAir(_)
             | UvlmAirDamping(_) => "1",
-            Lift(..) | Payload(..) | UvlmFlexibleLift(_) => "g",
-            Thrust(..) | ThrustAtAngle(..) | UvlmFlexibleThrust(_) => "N",
+            Lift(..) | Payload(..) | UvlmFlexibleLift(_) | UvlmExactLift(_) => "g",
+            Thrust(..) | ThrustAtAngle(..) | UvlmFlexibleThrust(_) | UvlmExactThrust(_) => "N",
             SpeedAtMaxLift(_) => "m/s",
             Design(d) => d.unit(),
             Uvlm(d) => d.unit(),
@@ -348,6 +355,8 @@ impl Quantity {
             ("_lift_g", UvlmFlexibleLift, "uvlm_flexible_"),
             ("_thrust_n", UvlmFlexibleThrust, "uvlm_flexible_"),
             ("_coupled", UvlmTipCoupled, "uvlm_tip_amplitude_"),
+            ("_lift_g", UvlmExactLift, "uvlm_exact_"),
+            ("_thrust_n", UvlmExactThrust, "uvlm_exact_"),
         ];
         for (suffix, make, prefix) in suffixed {
             if let Some(v) = key
@@ -463,6 +472,8 @@ mod tests {
             Quantity::UvlmFlexibleThrust(v),
             Quantity::UvlmAirDamping(v),
             Quantity::UvlmTipCoupled(Volts(90)),
+            Quantity::UvlmExactLift(Volts(90)),
+            Quantity::UvlmExactThrust(v),
         ];
         let design = <DesignQuantity as piezowing_model::choice::Choice>::ALL
             .iter()

@@ -12,14 +12,15 @@ use std::cell::RefCell;
 
 use piezowing_model::aero::flight::grams_force;
 use piezowing_model::aero::uvlm::{
-    moving_pair, rigid_pair, steady_pair, Bending, Kinematics, PairCase, UvlmResult, UvlmSettings,
+    moving_pair, rigid_pair, steady_pair, Bending, ChainCycle, Kinematics, PairCase, UvlmResult,
+    UvlmSettings,
 };
 use piezowing_model::aero::wing::equivalent_damping_ratio;
 use piezowing_model::error::{Error, Result};
 use piezowing_model::motion::HarmonicCoordinate;
 use piezowing_model::numerics::roots::brent;
 use piezowing_model::structure::model::{DriveFrequency, StructuralModel};
-use piezowing_model::validity::Validity;
+use piezowing_model::validity::{Validity, EXACT_DISCRETISATION};
 use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 use rayon::prelude::*;
 
@@ -254,6 +255,46 @@ pub fn coupled_tip(
         tip_m,
         validity: bending_verdict(model, voltage_v, tip_m, &answer),
     })
+}
+
+/// The pair with each wing moving as configuration `name`'s exact wing does over its steady
+/// cycle at `voltage_v` (V) at the drive, with the lattice's verdict and the exact wing's
+/// (its chord angle and its convergence in links).
+pub fn exact_pair(
+    ctx: &Context,
+    name: &str,
+    voltage_v: f64,
+    settings: &UvlmSettings,
+) -> Result<(UvlmResult, Validity)> {
+    let (pair, structure) = configuration(ctx, name)?;
+    let index = ctx
+        .comparison_voltages()
+        .iter()
+        .position(|&v| v == voltage_v)
+        .ok_or_else(|| {
+            Error::invalid(
+                "voltage",
+                voltage_v.to_string(),
+                "must be one of the comparison voltages (the exact wing is solved there)",
+            )
+        })?;
+    let response = &ctx.exact_at_drive(name)?[index];
+    let motion = ChainCycle::of(ctx.exact_wing(name)?, response)?;
+    let answer = moving_pair(&pair, &motion, settings).map_err(|e| {
+        e.context(format!(
+            "the vortex-lattice pair moving as the exact wing at {voltage_v} V"
+        ))
+    })?;
+    let own = EXACT_DISCRETISATION.check(ctx.exact_convergence(name)?.relative_error());
+    let chord_angle_rad = response.chord_angle_rad.max_abs();
+    let structural = structural_verdict(
+        &structure.model,
+        voltage_v,
+        StructuralPoint::Exact { chord_angle_rad },
+        vec![own],
+    );
+    let validity = Validity::inherit(&[&structural, &answer.validity], vec![]);
+    Ok((answer, validity))
 }
 
 /// The `uvlm_*` rows of `data/beyond.csv`: the steady lift and the rigid cases (the pair's

@@ -13,7 +13,7 @@
 //! |---|---|
 //! | [`kernel`] | Biot–Savart of straight segments in contiguous arrays, the mirror image |
 //! | [`geometry`] | the ring lattice of one wing in its own frame |
-//! | [`motion`] | how the span moves: rigid flapping, a heave, the wing's own bending |
+//! | [`motion`] | how the span moves: rigid flapping, a heave, the wing's own bending (single mode or the exact wing's chain) |
 //! | [`solver`] | the steady and the time-stepping solutions |
 //! | [`forces`] | Kutta–Joukowski loads, the unsteady term, the leading-edge suction parameter |
 //! | [`wake`] | the wake's segments; the far wake merged and interpolated on the wing |
@@ -30,7 +30,7 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::validity::{Validity, UVLM_CYCLE_CHANGE, UVLM_LEADING_EDGE_SUCTION};
 
-pub use motion::{Bending, Kinematics, SpanMotion, Station};
+pub use motion::{Bending, ChainCycle, Kinematics, SpanMotion, Station};
 pub use solver::{moving_pair, rigid_pair, steady_pair};
 
 /// The discretisation of a UVLM solution.

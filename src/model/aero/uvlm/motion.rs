@@ -206,6 +206,146 @@ impl SpanMotion for Bending<'_> {
     }
 }
 
+/// The geometrically exact wing's span over one steady period: a chain of rigid links
+/// (`structure::exact`) whose angles θ_k and rates θ̇_k are recorded at uniform steps of the
+/// period; between steps each angle is the cubic Hermite interpolant of its values and
+/// rates, and a station at arc length s on link k sits at the link's root node plus
+/// (s − s_k)(cos θ_k, sin θ_k). The cycle starts where the recording starts.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ChainCycle {
+    pub period_s: f64,
+    /// s₀ = 0 … s_M = l along the undeformed span (m).
+    pub nodes_m: Vec<f64>,
+    /// Per recorded step (uniform over the period, no repeated end): the link angles (rad).
+    pub angles: Vec<Vec<f64>>,
+    /// The link rates (rad/s) at the same steps.
+    pub rates: Vec<Vec<f64>>,
+}
+
+impl ChainCycle {
+    /// The exact wing's steady cycle `response` (one period recorded from its orbit's state).
+    pub fn of(
+        wing: &crate::structure::exact::ExactWing,
+        response: &crate::structure::exact::ExactResponse,
+    ) -> Result<Self> {
+        let forced = wing.forced(
+            response.voltage_v,
+            2.0 * std::f64::consts::PI * response.drive_hz,
+        );
+        let states = forced.record_cycle(&response.attractor.orbit.state)?;
+        let m = wing.chain.links();
+        let samples = &states[..states.len().saturating_sub(1)];
+        Ok(Self {
+            period_s: 1.0 / response.drive_hz,
+            nodes_m: wing.chain.nodes_m.clone(),
+            angles: samples.iter().map(|x| x.0[..m].to_vec()).collect(),
+            rates: samples.iter().map(|x| x.0[m..2 * m].to_vec()).collect(),
+        })
+    }
+
+    /// The link angles and rates at time t (s).
+    fn links_at(&self, t_s: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = self.angles.len();
+        let h = self.period_s / n as f64;
+        let u = (t_s / self.period_s).rem_euclid(1.0) * n as f64;
+        let i = (u.floor() as usize).min(n - 1);
+        let (j, f) = ((i + 1) % n, u - i as f64);
+        let (f2, f3) = (f * f, f * f * f);
+        let (h00, h10, h01, h11) = (
+            2.0 * f3 - 3.0 * f2 + 1.0,
+            f3 - 2.0 * f2 + f,
+            3.0 * f2 - 2.0 * f3,
+            f3 - f2,
+        );
+        let (d00, d10, d01, d11) = (
+            6.0 * f2 - 6.0 * f,
+            3.0 * f2 - 4.0 * f + 1.0,
+            6.0 * f - 6.0 * f2,
+            3.0 * f2 - 2.0 * f,
+        );
+        let (a0, a1, r0, r1) = (
+            &self.angles[i],
+            &self.angles[j],
+            &self.rates[i],
+            &self.rates[j],
+        );
+        let angle = (0..a0.len())
+            .map(|k| h00 * a0[k] + h10 * h * r0[k] + h01 * a1[k] + h11 * h * r1[k])
+            .collect();
+        let rate = (0..a0.len())
+            .map(|k| (d00 * a0[k] + d01 * a1[k]) / h + d10 * r0[k] + d11 * r1[k])
+            .collect();
+        (angle, rate)
+    }
+}
+
+impl SpanMotion for ChainCycle {
+    fn frequency_hz(&self) -> f64 {
+        1.0 / self.period_s
+    }
+
+    fn changes_shape(&self) -> bool {
+        self.angles.iter().flatten().any(|a| *a != 0.0)
+    }
+
+    fn validate(&self) -> Result<()> {
+        positive_frequency(self.frequency_hz())?;
+        let links = self.nodes_m.len().saturating_sub(1);
+        let consistent = links > 0
+            && !self.angles.is_empty()
+            && self.angles.len() == self.rates.len()
+            && self
+                .angles
+                .iter()
+                .chain(&self.rates)
+                .all(|x| x.len() == links);
+        if !consistent {
+            return Err(Error::invalid(
+                "the exact wing's recorded cycle",
+                format!("{} steps of {} links", self.angles.len(), links),
+                "must hold the angles and rates of every link at one step at least",
+            ));
+        }
+        Ok(())
+    }
+
+    fn stations(&self, y_m: &[f64], t_s: f64) -> Result<Vec<Station>> {
+        let (angle, rate) = self.links_at(t_s);
+        let root = y_m.first().copied().unwrap_or(0.0);
+        // The nodes' places and velocities, root outward.
+        let mut nodes = vec![(root, 0.0, 0.0, 0.0)];
+        for k in 0..angle.len() {
+            let (y, z, yr, zr) = nodes[k];
+            let hk = self.nodes_m[k + 1] - self.nodes_m[k];
+            let (sin, cos) = crate::numerics::math::sin_cos(angle[k]);
+            nodes.push((
+                y + hk * cos,
+                z + hk * sin,
+                yr - hk * sin * rate[k],
+                zr + hk * cos * rate[k],
+            ));
+        }
+        Ok(y_m
+            .iter()
+            .map(|&yw| {
+                let s = (yw - root).clamp(0.0, *self.nodes_m.last().unwrap_or(&0.0));
+                let k = self.nodes_m[1..]
+                    .partition_point(|&node| node < s)
+                    .min(angle.len() - 1);
+                let d = s - self.nodes_m[k];
+                let (y, z, yr, zr) = nodes[k];
+                let (sin, cos) = crate::numerics::math::sin_cos(angle[k]);
+                Station {
+                    y_m: y + d * cos,
+                    z_m: z + d * sin,
+                    y_rate_m_s: yr - d * sin * rate[k],
+                    z_rate_m_s: zr + d * cos * rate[k],
+                }
+            })
+            .collect())
+    }
+}
+
 /// The wing's stations at one instant, and the places and velocities of wing-frame points
 /// interpolated linearly between them (wing-frame y from `y0` in steps of `dy`).
 #[derive(Debug, Clone, PartialEq)]
@@ -322,5 +462,45 @@ mod tests {
             },
         };
         assert!(folded.stations(&y, 0.0).is_err());
+    }
+
+    #[test]
+    fn a_chain_of_links_in_one_rotation_is_rigid_flapping() {
+        // Two links turning together through β = β₀ sin ωt, sampled at 64 steps: the
+        // Hermite interpolant between steps and the stations follow the rigid rotation.
+        let (beta0, f) = (0.4, 41.0);
+        let w = 2.0 * std::f64::consts::PI * f;
+        let n = 64;
+        let at = |k: usize| k as f64 / (n as f64 * f);
+        let chain = ChainCycle {
+            period_s: 1.0 / f,
+            nodes_m: vec![0.0, 0.015, 0.04],
+            angles: (0..n).map(|k| vec![beta0 * (w * at(k)).sin(); 2]).collect(),
+            rates: (0..n)
+                .map(|k| vec![beta0 * w * (w * at(k)).cos(); 2])
+                .collect(),
+        };
+        chain.validate().unwrap();
+        let rigid = Kinematics::Flapping {
+            amplitude_rad: beta0,
+            frequency_hz: f,
+        };
+        let y = [0.0, 0.01, 0.02, 0.04];
+        let t = 0.37 / f;
+        for (c, r) in chain
+            .stations(&y, t)
+            .unwrap()
+            .iter()
+            .zip(rigid.stations(&y, t).unwrap())
+        {
+            assert!(
+                (c.y_m - r.y_m).abs() < 1e-8 && (c.z_m - r.z_m).abs() < 1e-8,
+                "{c:?} {r:?}"
+            );
+            assert!(
+                (c.z_rate_m_s - r.z_rate_m_s).abs() < 1e-4 * w * 0.04,
+                "{c:?} {r:?}"
+            );
+        }
     }
 }
