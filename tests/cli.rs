@@ -2,7 +2,7 @@
 
 mod common;
 
-use common::{piezowing, stderr, stdout};
+use common::{check_names, piezowing, stderr, stdout};
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = piezowing(args);
@@ -189,6 +189,16 @@ fn sensitivity_is_silent_on_stderr_when_piped() {
     }
 }
 
+/// A lattice coarse enough for a test of the command (its numbers are not the point).
+const COARSE_LATTICE: [&str; 6] = [
+    "--chordwise",
+    "2",
+    "--spanwise",
+    "6",
+    "--steps-per-cycle",
+    "30",
+];
+
 #[test]
 fn uvlm_gives_the_pair_at_rest_and_flapping_with_their_verdicts() {
     // The pair at rest: the steady lattice holds (attached flow at 7 degrees).
@@ -201,29 +211,15 @@ fn uvlm_gives_the_pair_at_rest_and_flapping_with_their_verdicts() {
     assert_eq!(r["validity"]["ok"], true, "{r}");
     // Flapping rigidly at 31 degrees: thrust, and the leading-edge suction beyond its
     // critical value, so the answer is outside its assumptions; the cycle check is there.
-    let args = [
-        "uvlm",
-        "--flap-amplitude-deg",
-        "31",
-        "--chordwise",
-        "2",
-        "--spanwise",
-        "6",
-        "--steps-per-cycle",
-        "30",
-    ];
+    let mut args = vec!["uvlm", "--flap-amplitude-deg", "31"];
+    args.extend(COARSE_LATTICE);
     let mut with_json = args.to_vec();
     with_json.push("--json");
     let v = json(&with_json);
     let r = &v["results"][0];
     assert!(r["thrust_n"].as_f64().unwrap() > 0.0, "{r}");
     assert_eq!(r["validity"]["ok"], false, "{r}");
-    let names: Vec<&str> = r["validity"]["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["name"].as_str().unwrap())
-        .collect();
+    let names = check_names(r);
     assert_eq!(names, ["uvlm_leading_edge_suction", "uvlm_cycle_change"]);
     let text = stdout(&piezowing(&args));
     assert!(
@@ -234,17 +230,9 @@ fn uvlm_gives_the_pair_at_rest_and_flapping_with_their_verdicts() {
 
 #[test]
 fn uvlm_bends_the_wing_in_its_configurations_mode_with_both_verdicts() {
-    let coarse = [
-        "--chordwise",
-        "2",
-        "--spanwise",
-        "6",
-        "--steps-per-cycle",
-        "30",
-    ];
     let run = |extra: &[&str]| {
         let mut args = vec!["uvlm", "--bending", "--json"];
-        args.extend(coarse);
+        args.extend(COARSE_LATTICE);
         args.extend(extra);
         json(&args)
     };
@@ -260,12 +248,7 @@ fn uvlm_bends_the_wing_in_its_configurations_mode_with_both_verdicts() {
     let air = r["air_damping_ratio"].as_f64().unwrap();
     assert!(air > 0.02 && air < 0.5, "{r}");
     assert!(r["wing_mean_power_w"].as_f64().unwrap() > 0.0, "{r}");
-    let names: Vec<&str> = r["validity"]["checks"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .map(|c| c["name"].as_str().unwrap())
-        .collect();
+    let names = check_names(r);
     for name in ["drive_field_over_coercive", "uvlm_leading_edge_suction"] {
         assert!(names.contains(&name), "{names:?}");
     }

@@ -12,7 +12,7 @@ mod common;
 use std::path::Path;
 use std::process::Output;
 
-use common::run_in;
+use common::{check_names, run_in};
 use serde_json::Value;
 
 /// One case: what it is, and the global arguments (overrides and flags) it adds.
@@ -420,12 +420,7 @@ fn explicit_tip_amplitudes_carry_the_aerodynamic_verdicts() {
         let doc: Value = serde_json::from_slice(&o.stdout).unwrap();
         assert!(assert_verdicts(&what, &doc) > 0);
         let r = &doc["results"][0];
-        let names: Vec<&str> = r["validity"]["checks"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|c| c["name"].as_str().unwrap())
-            .collect();
+        let names = check_names(r);
         // The structural checks of the motion (the cubic truncation at that tip), then the
         // aerodynamic ones.
         let expected: Vec<&str> = [

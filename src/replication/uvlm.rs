@@ -144,11 +144,14 @@ pub fn lattice_air_ratio(model: &StructuralModel, answer: &UvlmResult, tip_m: f6
 #[derive(Debug, Clone, PartialEq)]
 pub struct FlexiblePair {
     pub tip_m: f64,
-    pub answer: UvlmResult,
-    /// The lattice's and the structure's verdicts at the structural tip.
+    /// None where the single mode at that tip cannot be placed: its slope a·max|φ′| reaches
+    /// 1, the wing would fold (the structural verdict's `tip_slope` says so).
+    pub answer: Option<UvlmResult>,
+    /// The lattice's and the structure's verdicts at the structural tip (the structure's
+    /// alone where there is no answer).
     pub validity: Validity,
     /// The air's equivalent damping ratio at the structural tip (1).
-    pub air_ratio: f64,
+    pub air_ratio: Option<f64>,
 }
 
 /// The tip with the lattice's air damping in the structure, and its verdict.
@@ -191,12 +194,26 @@ pub fn flexible_pair(
     let (pair, structure) = configuration(ctx, name)?;
     let model = &structure.model;
     let tip = structure.amplitude(voltage_v)?;
+    if tip.abs() * model.max_abs_slope_per_m >= 1.0 {
+        let structural = structural_verdict(
+            model,
+            voltage_v,
+            StructuralPoint::Single { tip_m: tip },
+            vec![],
+        );
+        return Ok(FlexiblePair {
+            tip_m: tip,
+            answer: None,
+            validity: structural,
+            air_ratio: None,
+        });
+    }
     let answer = bending_answer(&pair, model, tip, settings)?;
     Ok(FlexiblePair {
         tip_m: tip,
         validity: bending_verdict(model, voltage_v, tip, &answer),
-        air_ratio: lattice_air_ratio(model, &answer, tip)?,
-        answer,
+        air_ratio: Some(lattice_air_ratio(model, &answer, tip)?),
+        answer: Some(answer),
     })
 }
 
@@ -208,6 +225,7 @@ pub fn coupled_tip(
     name: &str,
     voltage_v: f64,
     flexible: &FlexiblePair,
+    air_ratio: f64,
     settings: &UvlmSettings,
 ) -> Result<CoupledTip> {
     let (pair, structure) = configuration(ctx, name)?;
@@ -231,7 +249,7 @@ pub fn coupled_tip(
         }
     };
     let low = model
-        .with_damping(model.damping_ratio + flexible.air_ratio)
+        .with_damping(model.damping_ratio + air_ratio)
         .amplitude(voltage_v)?;
     let root = brent(
         "the tip with the lattice's air damping",
@@ -356,25 +374,24 @@ pub fn uvlm_rows(ctx: &Context) -> Result<Vec<HeadlineValue>> {
         .collect::<Result<Vec<_>>>()?;
     for (&(name, v), p) in points.iter().zip(&flexible) {
         let volts = Volts::of(v);
-        let lift = grams_force(p.answer.lift_n);
+        let lift = p.answer.as_ref().map(|a| grams_force(a.lift_n));
         rows.push(row(
             Quantity::UvlmFlexibleLift(volts),
             name,
-            Some(lift),
+            lift,
             &p.validity,
         ));
-        let thrust = p.answer.thrust_n;
+        let thrust = p.answer.as_ref().map(|a| a.thrust_n);
         rows.push(row(
             Quantity::UvlmFlexibleThrust(volts),
             name,
-            Some(thrust),
+            thrust,
             &p.validity,
         ));
-        let air = p.air_ratio;
         rows.push(row(
             Quantity::UvlmAirDamping(volts),
             name,
-            Some(air),
+            p.air_ratio,
             &p.validity,
         ));
     }
@@ -390,9 +407,10 @@ pub fn uvlm_rows(ctx: &Context) -> Result<Vec<HeadlineValue>> {
         .iter()
         .zip(&flexible)
         .filter(|((_, v), _)| Some(*v) == first)
+        .filter_map(|((name, v), p)| p.air_ratio.map(|z| (*name, *v, p, z)))
         .collect::<Vec<_>>()
         .par_iter()
-        .map(|((name, v), p)| Ok((*name, *v, coupled_tip(ctx, name, *v, p, &s)?)))
+        .map(|&(name, v, p, z)| Ok((name, v, coupled_tip(ctx, name, v, p, z, &s)?)))
         .collect::<Result<Vec<_>>>()?;
     for (name, v, c) in coupled {
         let tip = Some(c.tip_m * 1e3);

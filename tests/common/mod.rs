@@ -87,3 +87,11 @@ pub fn stdout(o: &Output) -> String {
 pub fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
+
+/// The names of a JSON answer row's checks (`validity.checks[].name`).
+pub fn check_names(row: &serde_json::Value) -> Vec<&str> {
+    row["validity"]["checks"]
+        .as_array()
+        .map(|checks| checks.iter().filter_map(|c| c["name"].as_str()).collect())
+        .unwrap_or_default()
+}
