@@ -73,8 +73,10 @@ pub struct UvlmArgs {
     /// Time steps per flapping cycle.
     #[arg(long, default_value_t = 120)]
     pub steps_per_cycle: usize,
-    /// Cycles from an impulsive start (the loads average the last); the wake keeps them all.
-    #[arg(long, default_value_t = 2)]
+    /// Cycles from an impulsive start (the loads average the last, the periodicity check
+    /// compares it with the one before: three or more keep the start's transient out of it);
+    /// the wake keeps them all.
+    #[arg(long, default_value_t = 3)]
     pub cycles: usize,
 }
 

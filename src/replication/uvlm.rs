@@ -37,6 +37,12 @@ const RIGID_CASES: [(i64, U, U); 2] = [
     (120, U::Rigid34Lift, U::Rigid34Thrust),
 ];
 
+/// Cycles from the impulsive start of every row: with two (the speed case) the
+/// periodicity check compares the last cycle with the first, which holds the start's
+/// transient, and always fails; with three it compares the second and the third, whose means
+/// differ by about a thousandth at the paper's case.
+const ROW_CYCLES: usize = 3;
+
 /// Relative tolerance of the coupled tip's fixed point: a tenth of the lattice's own
 /// convergence in panels and steps (about 1%, `tests/uvlm.rs`).
 const COUPLED_TOLERANCE: f64 = 1e-3;
@@ -318,12 +324,15 @@ pub fn exact_pair(
 /// The `uvlm_*` rows of `data/beyond.csv`: the steady lift and the rigid cases (the pair's
 /// geometry and flight are the file's, shared by both configurations), and for each
 /// configuration the bending pair at each comparison voltage, at the mesh (24 × 8
-/// panels a wing, 120 steps a cycle, two cycles).
+/// panels a wing, 120 steps a cycle, a two-cycle wake) over [`ROW_CYCLES`] cycles.
 pub fn uvlm_rows(ctx: &Context) -> Result<Vec<HeadlineValue>> {
     let case = &ctx.inputs.wing;
     let pair = pair_case(case)?;
     let f = drive_hz(case)?;
-    let s = UvlmSettings::default();
+    let s = UvlmSettings {
+        cycles: ROW_CYCLES,
+        ..UvlmSettings::default()
+    };
     let mut amplitudes = vec![None];
     for (volts, _, _) in RIGID_CASES {
         amplitudes.push(Some(quoted_flap_angle_deg(&ctx.inputs.targets, volts)?));
