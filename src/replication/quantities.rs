@@ -119,6 +119,11 @@ pub enum Quantity {
     UvlmExactLift(Volts),
     /// Its mean thrust, inviscid (N).
     UvlmExactThrust(Volts),
+    /// The vortex-lattice pair's mean lift with each wing moving as the converged N-mode
+    /// model's steady cycle (g).
+    UvlmModesLift(Volts),
+    /// Its mean thrust, inviscid (N).
+    UvlmModesThrust(Volts),
 }
 
 piezowing_model::choice! {
@@ -235,6 +240,8 @@ impl Quantity {
             UvlmTipCoupled(v) => format!("uvlm_tip_amplitude_{}V_coupled", v.0),
             UvlmExactLift(v) => format!("uvlm_exact_{}V_lift_g", v.0),
             UvlmExactThrust(v) => format!("uvlm_exact_{}V_thrust_n", v.0),
+            UvlmModesLift(v) => format!("uvlm_modes_{}V_lift_g", v.0),
+            UvlmModesThrust(v) => format!("uvlm_modes_{}V_thrust_n", v.0),
             DesignPayload(u) => format!("design_payload_{u}mps_g"),
         }
     }
@@ -291,8 +298,14 @@ impl Quantity {
             | AirDamping(_)
             | StructuralDampingWithAir(_)
             | UvlmAirDamping(_) => "1",
-            Lift(..) | Payload(..) | UvlmFlexibleLift(_) | UvlmExactLift(_) => "g",
-            Thrust(..) | ThrustAtAngle(..) | UvlmFlexibleThrust(_) | UvlmExactThrust(_) => "N",
+            Lift(..) | Payload(..) | UvlmFlexibleLift(_) | UvlmExactLift(_) | UvlmModesLift(_) => {
+                "g"
+            }
+            Thrust(..)
+            | ThrustAtAngle(..)
+            | UvlmFlexibleThrust(_)
+            | UvlmExactThrust(_)
+            | UvlmModesThrust(_) => "N",
             SpeedAtMaxLift(_) => "m/s",
             Design(d) => d.unit(),
             Uvlm(d) => d.unit(),
@@ -357,6 +370,8 @@ impl Quantity {
             ("_coupled", UvlmTipCoupled, "uvlm_tip_amplitude_"),
             ("_lift_g", UvlmExactLift, "uvlm_exact_"),
             ("_thrust_n", UvlmExactThrust, "uvlm_exact_"),
+            ("_lift_g", UvlmModesLift, "uvlm_modes_"),
+            ("_thrust_n", UvlmModesThrust, "uvlm_modes_"),
         ];
         for (suffix, make, prefix) in suffixed {
             if let Some(v) = key
@@ -474,6 +489,8 @@ mod tests {
             Quantity::UvlmTipCoupled(Volts(90)),
             Quantity::UvlmExactLift(Volts(90)),
             Quantity::UvlmExactThrust(v),
+            Quantity::UvlmModesLift(v),
+            Quantity::UvlmModesThrust(Volts(90)),
         ];
         let design = <DesignQuantity as piezowing_model::choice::Choice>::ALL
             .iter()

@@ -12,14 +12,16 @@ use std::cell::RefCell;
 
 use piezowing_model::aero::flight::grams_force;
 use piezowing_model::aero::uvlm::{
-    moving_pair, rigid_pair, steady_pair, Bending, ChainCycle, Kinematics, PairCase, UvlmResult,
-    UvlmSettings,
+    moving_pair, rigid_pair, steady_pair, Bending, ChainCycle, Kinematics, ModalCycle, PairCase,
+    UvlmResult, UvlmSettings,
 };
 use piezowing_model::aero::wing::equivalent_damping_ratio;
 use piezowing_model::error::{Error, Result};
 use piezowing_model::motion::HarmonicCoordinate;
 use piezowing_model::numerics::roots::brent;
 use piezowing_model::structure::model::{DriveFrequency, StructuralModel};
+use piezowing_model::structure::multimode::basis::modal_basis;
+use piezowing_model::structure::multimode::model::MultiModeModel;
 use piezowing_model::validity::{Validity, EXACT_DISCRETISATION};
 use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 use rayon::prelude::*;
@@ -316,6 +318,64 @@ pub fn exact_pair(
         voltage_v,
         StructuralPoint::Exact { chord_angle_rad },
         vec![own],
+    );
+    let validity = Validity::inherit(&[&structural, &answer.validity], vec![]);
+    Ok((answer, validity))
+}
+
+/// The pair with each wing moving as configuration `name`'s N-mode model does over its
+/// steady cycle at `voltage_v` (V) at the drive (N the modal convergence's at that voltage),
+/// with the lattice's verdict and the N-mode model's (the cubic truncation's limits at its
+/// tip and its convergence in N).
+pub fn modes_pair(
+    ctx: &Context,
+    name: &str,
+    voltage_v: f64,
+    settings: &UvlmSettings,
+) -> Result<(UvlmResult, Validity)> {
+    let (pair, structure) = configuration(ctx, name)?;
+    let model = &structure.model;
+    let convergence = ctx
+        .modal_convergence(name)?
+        .iter()
+        .find(|c| c.voltage_v == voltage_v)
+        .ok_or_else(|| {
+            Error::invalid(
+                "voltage",
+                voltage_v.to_string(),
+                "must be one of the file's voltages (the N-mode model is converged there)",
+            )
+        })?;
+    let n = convergence.mode_count();
+    let mm = MultiModeModel::with_basis(model, n, convergence.basis)?;
+    let basis = modal_basis(&model.sections, convergence.basis, n)?;
+    for f in &basis {
+        // The coordinates are tip deflections (v(l) = Σ qₙ): each function is 1 at the tip.
+        let tip = f.at(model.length_m).phi;
+        if (tip - 1.0).abs() > 1e-9 {
+            return Err(Error::NoSolution {
+                what: format!(
+                    "the N-mode basis for the lattice: a function is {tip} at the tip, not 1"
+                ),
+            });
+        }
+    }
+    let response = mm.steady_state(voltage_v, model.drive_hz())?;
+    let motion = ModalCycle {
+        basis: &basis,
+        samples: ModalCycle::samples_of(&response),
+    };
+    let answer = moving_pair(&pair, &motion, settings).map_err(|e| {
+        e.context(format!(
+            "the vortex-lattice pair moving as the {n}-mode wing at {voltage_v} V"
+        ))
+    })?;
+    let tip_m = response.tip_first_harmonic_m;
+    let structural = structural_verdict(
+        model,
+        voltage_v,
+        StructuralPoint::Modes { tip_m },
+        vec![convergence.check.clone()],
     );
     let validity = Validity::inherit(&[&structural, &answer.validity], vec![]);
     Ok((answer, validity))

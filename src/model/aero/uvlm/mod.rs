@@ -30,7 +30,9 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::validity::{Validity, UVLM_CYCLE_CHANGE, UVLM_LEADING_EDGE_SUCTION};
 
-pub use motion::{Bending, ChainCycle, Kinematics, SpanMotion, Station};
+pub use motion::{
+    Bending, ChainCycle, Kinematics, ModalCycle, PeriodicSamples, SpanMotion, Station,
+};
 pub use solver::{moving_pair, rigid_pair, steady_pair};
 
 /// The discretisation of a UVLM solution.

@@ -165,44 +165,165 @@ impl SpanMotion for Bending<'_> {
         Ok(())
     }
 
-    /// The stations by Gauss–Legendre quadrature of the arc between consecutive ones; an
-    /// error where the slope reaches 1 (the wing would fold past the vertical).
     fn stations(&self, y_m: &[f64], t_s: f64) -> Result<Vec<Station>> {
         let (q, q_rate, _) = self.coordinate.at(self.coordinate.omega_rad_s * t_s);
-        let root = y_m.first().copied().unwrap_or(0.0);
-        let (nodes, weights) = gauss_legendre(BENDING_GAUSS_POINTS);
-        let (mut y, mut y_rate) = (root, 0.0);
-        let mut out = Vec::with_capacity(y_m.len());
-        for (k, &yk) in y_m.iter().enumerate() {
-            if k > 0 {
-                let (a, b) = (y_m[k - 1] - root, yk - root);
-                for (x, w) in nodes.iter().zip(&weights) {
-                    let s = 0.5 * (a + b) + 0.5 * (b - a) * x;
-                    let slope = self.shape.slope(s);
-                    let v_slope = q * slope;
-                    if v_slope.is_nan() || v_slope.abs() >= 1.0 {
-                        return Err(Error::NoSolution {
-                            what: format!(
-                                "the bent wing's place: its slope |v′| = {:.3} at s = {:.2} mm reaches 1 (the wing would fold)",
-                                v_slope.abs(),
-                                s * 1e3
-                            ),
-                        });
-                    }
-                    let root_term = (1.0 - v_slope * v_slope).sqrt();
-                    y += 0.5 * (b - a) * w * root_term;
-                    y_rate -= 0.5 * (b - a) * w * q * q_rate * slope * slope / root_term;
+        let shape = self.shape;
+        inextensible_stations(y_m, |s| {
+            let (phi, slope) = (shape.deflection(s), shape.slope(s));
+            [q * phi, q_rate * phi, q * slope, q_rate * slope]
+        })
+    }
+}
+
+/// The stations of a wing whose deflection v(s) and slope v′(s) (with their rates) are
+/// `at(s)` = [v, v̇, v′, v̇′] (m, m/s, 1, 1/s), placed inextensibly: y = y₀ + ∫₀ˢ √(1 − v′²),
+/// z = v, ẏ = −∫₀ˢ v′ v̇′/√(1 − v′²), ż = v̇, by Gauss–Legendre quadrature of the arc between
+/// consecutive stations; an error where the slope reaches 1 (the wing would fold past the
+/// vertical).
+fn inextensible_stations(y_m: &[f64], at: impl Fn(f64) -> [f64; 4]) -> Result<Vec<Station>> {
+    let root = y_m.first().copied().unwrap_or(0.0);
+    let (nodes, weights) = gauss_legendre(BENDING_GAUSS_POINTS);
+    let (mut y, mut y_rate) = (root, 0.0);
+    let mut out = Vec::with_capacity(y_m.len());
+    for (k, &yk) in y_m.iter().enumerate() {
+        if k > 0 {
+            let (a, b) = (y_m[k - 1] - root, yk - root);
+            for (x, w) in nodes.iter().zip(&weights) {
+                let s = 0.5 * (a + b) + 0.5 * (b - a) * x;
+                let [_, _, slope, slope_rate] = at(s);
+                if slope.is_nan() || slope.abs() >= 1.0 {
+                    return Err(Error::NoSolution {
+                        what: format!(
+                            "the bent wing's place: its slope |v′| = {:.3} at s = {:.2} mm reaches 1 (the wing would fold)",
+                            slope.abs(),
+                            s * 1e3
+                        ),
+                    });
                 }
+                let root_term = (1.0 - slope * slope).sqrt();
+                y += 0.5 * (b - a) * w * root_term;
+                y_rate -= 0.5 * (b - a) * w * slope * slope_rate / root_term;
             }
-            let s = yk - root;
-            out.push(Station {
-                y_m: y,
-                z_m: self.shape.deflection(s) * q,
-                y_rate_m_s: y_rate,
-                z_rate_m_s: self.shape.deflection(s) * q_rate,
-            });
         }
-        Ok(out)
+        let [v, v_rate, _, _] = at(yk - root);
+        out.push(Station {
+            y_m: y,
+            z_m: v,
+            y_rate_m_s: y_rate,
+            z_rate_m_s: v_rate,
+        });
+    }
+    Ok(out)
+}
+
+/// Values and rates recorded at uniform steps over one period (no repeated end), between
+/// steps each value the cubic Hermite interpolant of its values and rates.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PeriodicSamples {
+    pub period_s: f64,
+    pub values: Vec<Vec<f64>>,
+    pub rates: Vec<Vec<f64>>,
+}
+
+impl PeriodicSamples {
+    /// The values and their rates at time t (s).
+    pub fn at(&self, t_s: f64) -> (Vec<f64>, Vec<f64>) {
+        let n = self.values.len();
+        let h = self.period_s / n as f64;
+        let u = (t_s / self.period_s).rem_euclid(1.0) * n as f64;
+        let i = (u.floor() as usize).min(n - 1);
+        let (j, f) = ((i + 1) % n, u - i as f64);
+        let (f2, f3) = (f * f, f * f * f);
+        let (h00, h10) = (2.0 * f3 - 3.0 * f2 + 1.0, f3 - 2.0 * f2 + f);
+        let (h01, h11) = (3.0 * f2 - 2.0 * f3, f3 - f2);
+        let (d00, d10) = (6.0 * f2 - 6.0 * f, 3.0 * f2 - 4.0 * f + 1.0);
+        let (d01, d11) = (6.0 * f - 6.0 * f2, 3.0 * f2 - 2.0 * f);
+        let (a0, a1) = (&self.values[i], &self.values[j]);
+        let (r0, r1) = (&self.rates[i], &self.rates[j]);
+        let value = (0..a0.len())
+            .map(|k| h00 * a0[k] + h10 * h * r0[k] + h01 * a1[k] + h11 * h * r1[k])
+            .collect();
+        let rate = (0..a0.len())
+            .map(|k| (d00 * a0[k] + d01 * a1[k]) / h + d10 * r0[k] + d11 * r1[k])
+            .collect();
+        (value, rate)
+    }
+
+    /// A finite positive period and `width` values and rates at every step, one step at
+    /// least.
+    fn validate(&self, what: &str, width: usize) -> Result<()> {
+        positive_frequency(1.0 / self.period_s)?;
+        let consistent = width > 0
+            && !self.values.is_empty()
+            && self.values.len() == self.rates.len()
+            && self
+                .values
+                .iter()
+                .chain(&self.rates)
+                .all(|x| x.len() == width);
+        if !consistent {
+            return Err(Error::invalid(
+                what,
+                format!("{} steps of {width}", self.values.len()),
+                "must hold every value and rate at one step at least",
+            ));
+        }
+        Ok(())
+    }
+}
+
+/// The N-mode wing's span over one steady period: v(s, t) = Σ qₙ(t) φₙ(s) over its basis
+/// (φₙ(l) = 1), the coordinates recorded over the period, placed inextensibly as
+/// [`Bending`] is.
+pub struct ModalCycle<'a> {
+    pub basis: &'a [crate::structure::multimode::basis::BasisFunction],
+    /// qₙ (m) and q̇ₙ (m/s) over the period.
+    pub samples: PeriodicSamples,
+}
+
+impl ModalCycle<'_> {
+    /// The coordinates of an N-mode steady `response` ((t, [q, q̇]) over one period and its
+    /// end point).
+    pub fn samples_of(
+        response: &crate::structure::multimode::response::MultiModeResponse,
+    ) -> PeriodicSamples {
+        let cycle = &response.last_cycle[..response.last_cycle.len().saturating_sub(1)];
+        let n = cycle.first().map_or(0, |(_, x)| x.0.len() / 2);
+        PeriodicSamples {
+            period_s: 1.0 / response.drive_hz,
+            values: cycle.iter().map(|(_, x)| x.0[..n].to_vec()).collect(),
+            rates: cycle.iter().map(|(_, x)| x.0[n..2 * n].to_vec()).collect(),
+        }
+    }
+}
+
+impl SpanMotion for ModalCycle<'_> {
+    fn frequency_hz(&self) -> f64 {
+        1.0 / self.samples.period_s
+    }
+
+    fn changes_shape(&self) -> bool {
+        self.samples.values.iter().flatten().any(|q| *q != 0.0)
+    }
+
+    fn validate(&self) -> Result<()> {
+        self.samples
+            .validate("the N-mode wing's recorded cycle", self.basis.len())
+    }
+
+    fn stations(&self, y_m: &[f64], t_s: f64) -> Result<Vec<Station>> {
+        let (q, q_rate) = self.samples.at(t_s);
+        inextensible_stations(y_m, |s| {
+            let mut out = [0.0; 4];
+            for ((f, qn), rn) in self.basis.iter().zip(&q).zip(&q_rate) {
+                let m = f.at(s);
+                out[0] += qn * m.phi;
+                out[1] += rn * m.phi;
+                out[2] += qn * m.phi_s;
+                out[3] += rn * m.phi_s;
+            }
+            out
+        })
     }
 }
 
@@ -213,13 +334,10 @@ impl SpanMotion for Bending<'_> {
 /// (s − s_k)(cos θ_k, sin θ_k). The cycle starts where the recording starts.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ChainCycle {
-    pub period_s: f64,
     /// s₀ = 0 … s_M = l along the undeformed span (m).
     pub nodes_m: Vec<f64>,
-    /// Per recorded step (uniform over the period, no repeated end): the link angles (rad).
-    pub angles: Vec<Vec<f64>>,
-    /// The link rates (rad/s) at the same steps.
-    pub rates: Vec<Vec<f64>>,
+    /// The link angles (rad) and rates (rad/s) over the period.
+    pub samples: PeriodicSamples,
 }
 
 impl ChainCycle {
@@ -236,81 +354,33 @@ impl ChainCycle {
         let m = wing.chain.links();
         let samples = &states[..states.len().saturating_sub(1)];
         Ok(Self {
-            period_s: 1.0 / response.drive_hz,
             nodes_m: wing.chain.nodes_m.clone(),
-            angles: samples.iter().map(|x| x.0[..m].to_vec()).collect(),
-            rates: samples.iter().map(|x| x.0[m..2 * m].to_vec()).collect(),
+            samples: PeriodicSamples {
+                period_s: 1.0 / response.drive_hz,
+                values: samples.iter().map(|x| x.0[..m].to_vec()).collect(),
+                rates: samples.iter().map(|x| x.0[m..2 * m].to_vec()).collect(),
+            },
         })
-    }
-
-    /// The link angles and rates at time t (s).
-    fn links_at(&self, t_s: f64) -> (Vec<f64>, Vec<f64>) {
-        let n = self.angles.len();
-        let h = self.period_s / n as f64;
-        let u = (t_s / self.period_s).rem_euclid(1.0) * n as f64;
-        let i = (u.floor() as usize).min(n - 1);
-        let (j, f) = ((i + 1) % n, u - i as f64);
-        let (f2, f3) = (f * f, f * f * f);
-        let (h00, h10, h01, h11) = (
-            2.0 * f3 - 3.0 * f2 + 1.0,
-            f3 - 2.0 * f2 + f,
-            3.0 * f2 - 2.0 * f3,
-            f3 - f2,
-        );
-        let (d00, d10, d01, d11) = (
-            6.0 * f2 - 6.0 * f,
-            3.0 * f2 - 4.0 * f + 1.0,
-            6.0 * f - 6.0 * f2,
-            3.0 * f2 - 2.0 * f,
-        );
-        let (a0, a1, r0, r1) = (
-            &self.angles[i],
-            &self.angles[j],
-            &self.rates[i],
-            &self.rates[j],
-        );
-        let angle = (0..a0.len())
-            .map(|k| h00 * a0[k] + h10 * h * r0[k] + h01 * a1[k] + h11 * h * r1[k])
-            .collect();
-        let rate = (0..a0.len())
-            .map(|k| (d00 * a0[k] + d01 * a1[k]) / h + d10 * r0[k] + d11 * r1[k])
-            .collect();
-        (angle, rate)
     }
 }
 
 impl SpanMotion for ChainCycle {
     fn frequency_hz(&self) -> f64 {
-        1.0 / self.period_s
+        1.0 / self.samples.period_s
     }
 
     fn changes_shape(&self) -> bool {
-        self.angles.iter().flatten().any(|a| *a != 0.0)
+        self.samples.values.iter().flatten().any(|a| *a != 0.0)
     }
 
     fn validate(&self) -> Result<()> {
-        positive_frequency(self.frequency_hz())?;
         let links = self.nodes_m.len().saturating_sub(1);
-        let consistent = links > 0
-            && !self.angles.is_empty()
-            && self.angles.len() == self.rates.len()
-            && self
-                .angles
-                .iter()
-                .chain(&self.rates)
-                .all(|x| x.len() == links);
-        if !consistent {
-            return Err(Error::invalid(
-                "the exact wing's recorded cycle",
-                format!("{} steps of {} links", self.angles.len(), links),
-                "must hold the angles and rates of every link at one step at least",
-            ));
-        }
-        Ok(())
+        self.samples
+            .validate("the exact wing's recorded cycle", links)
     }
 
     fn stations(&self, y_m: &[f64], t_s: f64) -> Result<Vec<Station>> {
-        let (angle, rate) = self.links_at(t_s);
+        let (angle, rate) = self.samples.at(t_s);
         let root = y_m.first().copied().unwrap_or(0.0);
         // The nodes' places and velocities, root outward.
         let mut nodes = vec![(root, 0.0, 0.0, 0.0)];
@@ -473,12 +543,14 @@ mod tests {
         let n = 64;
         let at = |k: usize| k as f64 / (n as f64 * f);
         let chain = ChainCycle {
-            period_s: 1.0 / f,
             nodes_m: vec![0.0, 0.015, 0.04],
-            angles: (0..n).map(|k| vec![beta0 * (w * at(k)).sin(); 2]).collect(),
-            rates: (0..n)
-                .map(|k| vec![beta0 * w * (w * at(k)).cos(); 2])
-                .collect(),
+            samples: PeriodicSamples {
+                period_s: 1.0 / f,
+                values: (0..n).map(|k| vec![beta0 * (w * at(k)).sin(); 2]).collect(),
+                rates: (0..n)
+                    .map(|k| vec![beta0 * w * (w * at(k)).cos(); 2])
+                    .collect(),
+            },
         };
         chain.validate().unwrap();
         let rigid = Kinematics::Flapping {
