@@ -7,9 +7,9 @@
 //! an answer (an angle, a lift) inherits it with [`Validity::inherit`].
 
 use crate::structure::model::StructuralModel;
-use crate::structure::steady::{amplitude_checks, drive_checks};
 use crate::validity::{
-    Check, Validity, CHORD_ANGLE, FORM_DISAGREEMENT, TIP_OVER_LENGTH, TIP_SLOPE,
+    Check, Validity, CHORD_ANGLE, DRIVE_FIELD, FORM_DISAGREEMENT, NEGLECTED_INERTIA,
+    TIP_OVER_LENGTH, TIP_SLOPE,
 };
 
 /// A structural answer's point in its model form.
@@ -25,6 +25,32 @@ pub enum StructuralPoint {
     /// The geometrically exact wing: no small-rotation limit, but its largest chord angle
     /// (rad) against the folded wing's.
     Exact { chord_angle_rad: f64 },
+}
+
+/// The checks of the cubic single-mode truncation at a tip amplitude (m), whatever produced
+/// it: the dropped inertia term (if the options drop it), the tip over the length and the
+/// slope.
+pub fn amplitude_checks(model: &StructuralModel, amplitude_m: f64) -> Vec<Check> {
+    let mut checks = vec![];
+    if !model.options.inertia_nonlinearity {
+        checks.push(
+            NEGLECTED_INERTIA.check(0.25 * model.neglected_k3_per_m2 * amplitude_m * amplitude_m),
+        );
+    }
+    checks.push(TIP_OVER_LENGTH.check(amplitude_m.abs() / model.length_m));
+    checks.push(TIP_SLOPE.check(amplitude_m.abs() * model.max_abs_slope_per_m));
+    checks
+}
+
+/// The checks of the drive itself: the field |V|/t_p in the piezoelectric layer against its
+/// coercive field, where the file gives one.
+pub fn drive_checks(model: &StructuralModel, voltage_v: f64) -> Vec<Check> {
+    let piezo = &model.beam.piezo;
+    piezo
+        .coercive_field_v_m
+        .map(|ec| DRIVE_FIELD.check(piezo.drive_field_v_m(voltage_v) / ec))
+        .into_iter()
+        .collect()
 }
 
 /// The physical checks of `point` driven at `voltage_v` (V): the drive field and the form's

@@ -30,6 +30,7 @@ use crate::inputs::targets::PaperTargets;
 use crate::resolve::{
     calibration_target, resolve_keeping_damping, resolve_variant, DampingOrigin, ResolvedVariant,
 };
+use crate::schedule::{Heavy, HeavyCell};
 
 /// The structural configurations every figure and the report use.
 pub const CONFIGURATIONS: [&str; 2] = ["paper", "consistent"];
@@ -414,9 +415,24 @@ impl Context {
         )
     }
 
+    /// Compute one heavy cell. Its result, an error too, stays in the cell for the entries that
+    /// read it (they report it with their own context).
+    pub fn compute_cell(&self, (heavy, name): HeavyCell) {
+        let _ = match heavy {
+            Heavy::Continuation => self.continuation(name).map(drop),
+            Heavy::ContinuationAllTerms => self.continuation_all_terms(name).map(drop),
+            Heavy::SlowSweep => self.slow_sweep(name).map(drop),
+            Heavy::ExactAtDrive => self.exact_at_drive(name).map(drop),
+            Heavy::ExactConvergence => self.exact_convergence(name).map(drop),
+            Heavy::ExactResponse => self.exact_response(name).map(drop),
+            Heavy::ExactCalibrated => self.exact_calibrated(name).map(drop),
+            Heavy::ModesAtDrive => self.modes_at_drive(name).map(drop),
+            Heavy::ModesResponse { converged } => self.modes_response(name, converged).map(drop),
+        };
+    }
+
     /// Whether a heavy cell has been computed (a test of the registry's declared reads).
-    pub fn is_computed(&self, (heavy, name): crate::schedule::HeavyCell) -> bool {
-        use crate::schedule::Heavy;
+    pub fn is_computed(&self, (heavy, name): HeavyCell) -> bool {
         let Ok(i) = beyond::config_index(name) else {
             return false;
         };

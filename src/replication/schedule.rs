@@ -1,4 +1,4 @@
-//! How a run spreads its work over the cores: the heavy cells of the [`Context`] that the
+//! How a run spreads its work over the cores: the heavy cells of the run's context that the
 //! selected entries read are computed first, each as one job, the heaviest first, then the
 //! entries; each core takes the next job as soon as it is free (greedy list scheduling).
 //!
@@ -11,29 +11,27 @@
 
 use std::sync::atomic::{AtomicUsize, Ordering};
 
-use crate::context::Context;
-
-/// A heavy cell of one configuration's [`Context`] (the computations beyond the cubic single
+/// A heavy cell of one configuration's `Context` (the computations beyond the cubic single
 /// mode, from a tenth of a second to more than one on this machine).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Heavy {
-    /// [`Context::continuation`].
+    /// `Context::continuation`.
     Continuation,
-    /// [`Context::continuation_all_terms`].
+    /// `Context::continuation_all_terms`.
     ContinuationAllTerms,
-    /// [`Context::slow_sweep`].
+    /// `Context::slow_sweep`.
     SlowSweep,
-    /// [`Context::exact_at_drive`].
+    /// `Context::exact_at_drive`.
     ExactAtDrive,
-    /// [`Context::exact_convergence`].
+    /// `Context::exact_convergence`.
     ExactConvergence,
-    /// [`Context::exact_response`].
+    /// `Context::exact_response`.
     ExactResponse,
-    /// [`Context::exact_calibrated`].
+    /// `Context::exact_calibrated`.
     ExactCalibrated,
-    /// [`Context::modes_at_drive`].
+    /// `Context::modes_at_drive`.
     ModesAtDrive,
-    /// [`Context::modes_response`] with `converged`.
+    /// `Context::modes_response` with `converged`.
     ModesResponse { converged: bool },
 }
 
@@ -106,22 +104,6 @@ pub fn jobs(entries: &[(&'static str, &'static [HeavyCell])]) -> Vec<Job> {
         }
     }
     out
-}
-
-/// Compute one heavy cell. Its result, an error too, stays in the cell for the entries that
-/// read it (they report it with their own context).
-pub fn compute(ctx: &Context, (heavy, name): HeavyCell) {
-    let _ = match heavy {
-        Heavy::Continuation => ctx.continuation(name).map(drop),
-        Heavy::ContinuationAllTerms => ctx.continuation_all_terms(name).map(drop),
-        Heavy::SlowSweep => ctx.slow_sweep(name).map(drop),
-        Heavy::ExactAtDrive => ctx.exact_at_drive(name).map(drop),
-        Heavy::ExactConvergence => ctx.exact_convergence(name).map(drop),
-        Heavy::ExactResponse => ctx.exact_response(name).map(drop),
-        Heavy::ExactCalibrated => ctx.exact_calibrated(name).map(drop),
-        Heavy::ModesAtDrive => ctx.modes_at_drive(name).map(drop),
-        Heavy::ModesResponse { converged } => ctx.modes_response(name, converged).map(drop),
-    };
 }
 
 /// Run `job(0)`, …, `job(count − 1)` on every thread of the pool, each thread taking the next

@@ -3,7 +3,6 @@
 //! checks pass and from time integration from rest otherwise), both flapping-angle readings,
 //! the other stable states where several coexist, and the validity checks.
 
-use crate::validity::Check;
 use serde::Serialize;
 
 use crate::choice;
@@ -13,9 +12,8 @@ use crate::structure::mms::{self, Branch, Ordering};
 use crate::structure::model::StructuralModel;
 use crate::structure::options::AmplitudeSource;
 use crate::validity::{
-    Validity, COEXISTING, DRIVE_FIELD, MMS_DETUNING, MMS_DETUNING_LIMIT,
-    MMS_INTEGRATION_DISAGREEMENT_LIMIT, MMS_NONLINEAR_SHIFT, MMS_NONLINEAR_SHIFT_LIMIT,
-    MMS_VS_INTEGRATION, NEGLECTED_INERTIA, TIP_OVER_LENGTH, TIP_SLOPE,
+    Validity, COEXISTING, MMS_DETUNING, MMS_DETUNING_LIMIT, MMS_INTEGRATION_DISAGREEMENT_LIMIT,
+    MMS_NONLINEAR_SHIFT, MMS_NONLINEAR_SHIFT_LIMIT, MMS_VS_INTEGRATION,
 };
 use crate::verdict::{structural_verdict, StructuralPoint};
 
@@ -158,32 +156,6 @@ pub fn steady_result(model: &StructuralModel, voltage_v: f64) -> Result<SteadyRe
             checks,
         ),
     })
-}
-
-/// The checks of the cubic single-mode truncation at a tip amplitude (m), whatever produced
-/// it: the dropped inertia term (if the options drop it), the tip over the length and the
-/// slope.
-pub fn amplitude_checks(model: &StructuralModel, amplitude_m: f64) -> Vec<Check> {
-    let mut checks = vec![];
-    if !model.options.inertia_nonlinearity {
-        checks.push(
-            NEGLECTED_INERTIA.check(0.25 * model.neglected_k3_per_m2 * amplitude_m * amplitude_m),
-        );
-    }
-    checks.push(TIP_OVER_LENGTH.check(amplitude_m.abs() / model.length_m));
-    checks.push(TIP_SLOPE.check(amplitude_m.abs() * model.max_abs_slope_per_m));
-    checks
-}
-
-/// The checks of the drive itself: the field |V|/t_p in the piezoelectric layer against its
-/// coercive field, where the file gives one.
-pub fn drive_checks(model: &StructuralModel, voltage_v: f64) -> Vec<Check> {
-    let piezo = &model.beam.piezo;
-    piezo
-        .coercive_field_v_m
-        .map(|ec| DRIVE_FIELD.check(piezo.drive_field_v_m(voltage_v) / ec))
-        .into_iter()
-        .collect()
 }
 
 impl StructuralModel {

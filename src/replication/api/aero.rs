@@ -7,7 +7,8 @@ use serde::Serialize;
 use piezowing_model::aero::options::AeroOptions;
 use piezowing_model::aero::point::{aero_point, AeroPoint, OperatingPoint};
 use piezowing_model::error::{Error, Result};
-use piezowing_model::structure::steady::{amplitude_checks, steady_result};
+use piezowing_model::structure::steady::steady_result;
+use piezowing_model::verdict::amplitude_checks;
 
 use crate::api::forms::{form_answer, ModelForm};
 use crate::api::{enforce, load, Configuration, Damping, Inputs, Provenance};

@@ -388,8 +388,34 @@ pub fn load_bounds(source: &SourceText, targets: &PaperTargets) -> Result<Design
         mass_budget,
         search,
     };
-    super::candidate::check_field_reachable(&bounds)?;
+    check_field_reachable(&bounds)?;
     Ok(bounds)
+}
+
+/// The bounds must admit the field limit: the lowest voltage across the thickest PZT,
+/// V_min / t_p,max, at most E_max (else no design can be within both).
+pub fn check_field_reachable(bounds: &DesignBounds) -> Result<()> {
+    let v_min = bounds.bound(Variable::Voltage).min;
+    let t_max = bounds.bound(Variable::PiezoThickness).max;
+    let limit = bounds.field_limit.limit_v_m();
+    if drive_field_v_m(v_min, t_max) > limit {
+        return Err(Error::InvalidParameter {
+            file: bounds.file.clone(),
+            key: "bounds.voltage.min".into(),
+            value: format!("{v_min}"),
+            rule: format!(
+                "over bounds.piezo_thickness.max = {t_max} m it makes a field of {:.4} V/um, above the field limit {:.4} V/um: no design lies within both",
+                drive_field_v_m(v_min, t_max) * 1e-6,
+                limit * 1e-6
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// The drive field across the PZT layer, E = V / t_p (V in V, t_p in m, result in V/m).
+pub fn drive_field_v_m(voltage_v: f64, piezo_thickness_m: f64) -> f64 {
+    voltage_v / piezo_thickness_m
 }
 
 /// One bound: its unit, source, min ≤ max, and both ends within the envelope of its kind.

@@ -16,7 +16,7 @@ use piezowing_model::structure::model::{DriveFrequency, StructuralModel};
 use piezowing_model::structure::options::StructuralOptions;
 use piezowing_model::validity::{TIP_OVER_LENGTH_LIMIT, TIP_SLOPE_LIMIT};
 
-use super::bounds::{DesignBounds, MassBudget, Variable};
+use super::bounds::{check_field_reachable, drive_field_v_m, DesignBounds, MassBudget, Variable};
 use crate::inputs::case::{Case, DampingSpec};
 
 /// The parameters of a design (SI).
@@ -99,11 +99,6 @@ impl DesignParams {
             .collect();
         Self::from_slice(&x)
     }
-}
-
-/// The drive field across the PZT layer, E = V / t_p (V in V, t_p in m, result in V/m).
-pub fn drive_field_v_m(voltage_v: f64, piezo_thickness_m: f64) -> f64 {
-    voltage_v / piezo_thickness_m
 }
 
 /// The mass of one wing with its actuator, ρ_s l b t_s + ρ_p l_p b_p t_p (kg).
@@ -317,24 +312,3 @@ pub const BOUND_NAMES: [[&str; 2]; 6] = [
     ["width_min", "width_max"],
     ["voltage_min", "voltage_max"],
 ];
-
-/// The bounds must admit the field limit: the lowest voltage across the thickest PZT,
-/// V_min / t_p,max, at most E_max (else no design can be within both).
-pub fn check_field_reachable(bounds: &DesignBounds) -> Result<()> {
-    let v_min = bounds.bound(Variable::Voltage).min;
-    let t_max = bounds.bound(Variable::PiezoThickness).max;
-    let limit = bounds.field_limit.limit_v_m();
-    if drive_field_v_m(v_min, t_max) > limit {
-        return Err(Error::InvalidParameter {
-            file: bounds.file.clone(),
-            key: "bounds.voltage.min".into(),
-            value: format!("{v_min}"),
-            rule: format!(
-                "over bounds.piezo_thickness.max = {t_max} m it makes a field of {:.4} V/um, above the field limit {:.4} V/um: no design lies within both",
-                drive_field_v_m(v_min, t_max) * 1e-6,
-                limit * 1e-6
-            ),
-        });
-    }
-    Ok(())
-}

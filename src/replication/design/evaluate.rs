@@ -235,7 +235,7 @@ pub fn case_field_v_m(case: &Case) -> f64 {
         .iter()
         .copied()
         .fold(f64::NEG_INFINITY, f64::max);
-    super::candidate::drive_field_v_m(v, case.beam.piezo.layer.thickness_m)
+    super::bounds::drive_field_v_m(v, case.beam.piezo.layer.thickness_m)
 }
 
 /// Lift, thrust and payload of the design at the headline flight speed and θ_a (DeLaurier's

@@ -359,7 +359,7 @@ fn run_each<T: Send + Sync>(
     let built: Vec<OnceLock<Result<T>>> = entries.iter().map(|_| OnceLock::new()).collect();
     schedule::in_order(jobs.len(), |j| match jobs[j] {
         Job::Cell(cell) => {
-            crate::context::timed(&format!("cell {cell:?}"), || schedule::compute(ctx, cell))
+            crate::context::timed(&format!("cell {cell:?}"), || ctx.compute_cell(cell))
         }
         Job::Entry(name) => {
             let Some(i) = entries.iter().position(|e| e.name == name) else {

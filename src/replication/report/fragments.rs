@@ -10,7 +10,7 @@ use piezowing_model::error::Result;
 use piezowing_model::structure::options::AmplitudeSource;
 
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
-use super::headline::{HeadlineValue, ValueKind};
+use super::headline::{shown, HeadlineValue, ValueKind};
 use super::search_fragments::{ablation_markdown, aero_search_markdown, structure_search_markdown};
 use super::Report;
 use crate::context::{Context, CONFIGURATIONS};
@@ -95,18 +95,6 @@ pub fn beyond_markdown(beyond: &[HeadlineValue]) -> String {
          damping).\n",
     );
     s
-}
-
-/// A headline value as the book shows it.
-pub fn shown(v: &HeadlineValue) -> String {
-    match (v.value, v.kind) {
-        (None, _) if matches!(v.quantity, Quantity::Payload(..)) => {
-            "not reported (the thrust is negative)".into()
-        }
-        (None, _) => "none in range".into(),
-        (Some(x), ValueKind::SweepEnd) => format!("{} (sweep end)", fmt_sig(x)),
-        (Some(x), _) => fmt_sig(x),
-    }
 }
 
 /// Whether the model holds where a value was computed: "yes", or "**no**" with the failed

@@ -11,6 +11,7 @@ use piezowing_model::structure::exact::ExactResponse;
 use piezowing_model::validity::{Check, Validity, EXACT_DISCRETISATION};
 use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
+use super::format::fmt_sig;
 use crate::inputs::targets::{PaperTargets, Target, ToleranceKind};
 use crate::quantities::{Quantity, Tenths, Volts};
 use crate::resolve::ResolvedVariant;
@@ -414,5 +415,17 @@ pub fn mark_selected(values: &mut [HeadlineValue], targets: &PaperTargets) {
         if scored {
             v.kind = ValueKind::Selected;
         }
+    }
+}
+
+/// A headline value as the book shows it.
+pub fn shown(v: &HeadlineValue) -> String {
+    match (v.value, v.kind) {
+        (None, _) if matches!(v.quantity, Quantity::Payload(..)) => {
+            "not reported (the thrust is negative)".into()
+        }
+        (None, _) => "none in range".into(),
+        (Some(x), ValueKind::SweepEnd) => format!("{} (sweep end)", fmt_sig(x)),
+        (Some(x), _) => fmt_sig(x),
     }
 }

@@ -6,6 +6,7 @@
 mod air_fragments;
 pub mod assumptions;
 pub mod beyond;
+pub mod check_words;
 mod design_fragments;
 pub mod format;
 pub mod fragments;

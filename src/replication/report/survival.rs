@@ -11,6 +11,7 @@ use piezowing_model::motion::tip_over_length_angle_rad;
 use piezowing_model::structure::options::Stiffness;
 use piezowing_model::validity::Validity;
 
+use super::check_words::plain_checks;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
 use super::headline::HeadlineValue;
 use crate::context::{Context, CONFIGURATIONS};
@@ -159,7 +160,7 @@ fn verdict_of(values: &[&HeadlineValue], derived: &[&Validity]) -> String {
     if failed.is_empty() {
         "yes".into()
     } else {
-        format!("**no**: {}", super::verdict::plain_checks(&failed))
+        format!("**no**: {}", plain_checks(&failed))
     }
 }
 

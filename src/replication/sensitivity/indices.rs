@@ -174,6 +174,14 @@ pub struct Reported {
     pub clamped: bool,
 }
 
+/// S1 and ST of one input for one output, as reported.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IndexRow {
+    pub input: String,
+    pub s1: Reported,
+    pub st: Reported,
+}
+
 /// The reported form of an estimate and its half-width.
 pub fn reported(value: f64, conf: f64) -> Reported {
     if value < 0.0 && value + conf >= 0.0 {

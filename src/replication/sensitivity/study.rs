@@ -11,7 +11,7 @@ use serde::{Deserialize, Serialize};
 use piezowing_model::error::{Error, Result};
 
 use super::evaluate::{BranchKind, Evaluator, Outputs, Row};
-use super::indices::{blocks, reported, sobol_indices, Block, Reported, BOOTSTRAP_RESAMPLES};
+use super::indices::{blocks, reported, sobol_indices, Block, IndexRow, BOOTSTRAP_RESAMPLES};
 use super::saltelli::Design;
 use super::success::{failure_note, success_study, SuccessStudy};
 use crate::api::forms::ModelForm;
@@ -268,14 +268,6 @@ pub struct BranchCounts {
     pub lower: usize,
 }
 
-/// S1 and ST of one input for one output, as reported.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct IndexRow {
-    pub input: String,
-    pub s1: Reported,
-    pub st: Reported,
-}
-
 /// A whole study.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Study {
@@ -474,7 +466,16 @@ pub fn assemble(p: &Prepared, rows: &[Row]) -> Result<Study> {
     if !failed.is_empty() {
         notes.push(failure_note(rows, &failed));
     }
-    let success = (!failed.is_empty()).then(|| success_study(p, rows, failed.len()));
+    let success = (!failed.is_empty()).then(|| {
+        success_study(
+            &p.inputs,
+            p.design.dimensions,
+            p.settings.resamples,
+            p.settings.seed,
+            rows,
+            failed.len(),
+        )
+    });
     if let Some(e) = &nominal.error {
         notes.push(format!("the nominal point failed: {e}"));
     }

@@ -7,8 +7,8 @@
 use serde::Serialize;
 
 use super::evaluate::Row;
-use super::indices::{blocks, reported, sobol_indices};
-use super::study::{IndexRow, Prepared};
+use super::indices::{blocks, reported, sobol_indices, IndexRow};
+use crate::inputs::uncertainty::InputFile;
 
 /// The success indicator of a study whose rows can fail (a calibration redone per sample that
 /// cannot reach its target): 1 where a row has an answer, 0 where not, defined on every row,
@@ -26,21 +26,25 @@ pub struct SuccessStudy {
 pub const SUCCESS_OUTPUT: &str = "success";
 
 /// The success indicator's failure rate and Sobol indices over every base point (Saltelli
-/// 2010 and Jansen 1999 on a 0/1 output: valid, since it is defined on every row).
-pub(super) fn success_study(p: &Prepared, rows: &[Row], failed: usize) -> SuccessStudy {
-    let d = p.design.dimensions;
+/// 2010 and Jansen 1999 on a 0/1 output: valid, since it is defined on every row), for the
+/// study's uncertain `inputs` (`dimensions` of them), with `resamples` bootstrap resamples
+/// seeded from the study's `seed`.
+pub(super) fn success_study(
+    inputs: &[InputFile],
+    dimensions: usize,
+    resamples: usize,
+    seed: u32,
+    rows: &[Row],
+    failed: usize,
+) -> SuccessStudy {
+    let d = dimensions;
     let y: Vec<f64> = rows
         .iter()
         .map(|r| if r.error.is_none() { 1.0 } else { 0.0 })
         .collect();
-    let indices = sobol_indices(
-        &blocks(&y, d),
-        p.settings.resamples,
-        u64::from(p.settings.seed) << 8 | 0xff,
-    )
-    .map(|ix| {
+    let indices = sobol_indices(&blocks(&y, d), resamples, u64::from(seed) << 8 | 0xff).map(|ix| {
         ix.iter()
-            .zip(&p.inputs)
+            .zip(inputs)
             .map(|(x, input)| IndexRow {
                 input: input.name.clone(),
                 s1: reported(x.s1, x.s1_conf),
