@@ -128,4 +128,17 @@ mod tests {
         assert!(!form_disagreement(21.2, 13.37).ok);
         assert!(form_disagreement(11.65, 11.37).ok);
     }
+
+    /// The truncation's checks flag a tip longer than the wing, whatever produced it.
+    #[test]
+    fn a_tip_beyond_the_wing_fails_the_truncation_checks() {
+        let m = fixtures::paper_model();
+        let checks = amplitude_checks(&m, 1.5 * m.length_m);
+        let failed: Vec<&str> = checks.iter().filter(|c| !c.ok).map(|c| c.name).collect();
+        assert_eq!(
+            failed,
+            ["neglected_inertia_shift", "tip_over_length", "tip_slope"]
+        );
+        assert!(amplitude_checks(&m, 1e-6).iter().all(|c| c.ok));
+    }
 }

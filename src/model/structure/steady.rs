@@ -192,19 +192,6 @@ mod tests {
         assert!(c.validity.ok, "{}", c.validity.summary());
     }
 
-    /// The truncation's checks flag a tip longer than the wing, whatever produced it.
-    #[test]
-    fn a_tip_beyond_the_wing_fails_the_truncation_checks() {
-        let m = fixtures::paper_model();
-        let checks = amplitude_checks(&m, 1.5 * m.length_m);
-        let failed: Vec<&str> = checks.iter().filter(|c| !c.ok).map(|c| c.name).collect();
-        assert_eq!(
-            failed,
-            ["neglected_inertia_shift", "tip_over_length", "tip_slope"]
-        );
-        assert!(amplitude_checks(&m, 1e-6).iter().all(|c| c.ok));
-    }
-
     #[test]
     fn zero_damping_has_no_steady_state() {
         let m = fixtures::consistent_model().with_damping(0.0);
