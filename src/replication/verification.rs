@@ -76,8 +76,18 @@ pub fn uniform_alphas() -> (f64, f64) {
 
 /// The verification chapter's tables.
 pub fn verification_markdown(ctx: &Context) -> Result<String> {
-    let case = &ctx.inputs.wing;
     let mut s = String::new();
+    uniform_cantilever_section(&mut s);
+    first_natural_frequency_section(ctx, &mut s)?;
+    multiple_scales_vs_integration_section(ctx, &mut s)?;
+    integrator_tolerance_section(ctx, &mut s)?;
+    phase_points_section(ctx, &mut s)?;
+    Ok(s)
+}
+
+/// The uniform cantilever's first mode: α1 and α2 against the literature, and the effective
+/// cubic coefficient κ̂ = ⅜α1 − ¼α2ω̂².
+fn uniform_cantilever_section(s: &mut String) {
     let (a1, a2) = uniform_alphas();
     let _ = writeln!(s, "**Uniform cantilever, first mode (mass-normalised)**\n");
     let _ = writeln!(s, "| coefficient | this code | literature |\n|---|---|---|");
@@ -100,7 +110,12 @@ pub fn verification_markdown(ctx: &Context) -> Result<String> {
         fmt_sig(0.375 * a1 - 0.25 * a2 * uniform_first_eigenvalue().powi(4)),
         fmt_sig(uniform_first_eigenvalue().powi(4))
     );
+}
 
+/// The wing's first natural frequency: the exact stepped beam's characteristic equation
+/// against finite elements and the uniform mode's Rayleigh quotient.
+fn first_natural_frequency_section(ctx: &Context, s: &mut String) -> Result<()> {
+    let case = &ctx.inputs.wing;
     let _ = writeln!(s, "**First natural frequency of the wing (Hz): exact stepped beam vs finite elements vs the uniform mode's Rayleigh quotient**\n");
     let _ = writeln!(
         s,
@@ -123,7 +138,13 @@ pub fn verification_markdown(ctx: &Context) -> Result<String> {
         );
         let _ = writeln!(s, "{row} {} |", hz(uni.omega_rad_s));
     }
+    Ok(())
+}
 
+/// Multiple scales, Eq. (13), against time integration of Eq. (11): the steady tip at the
+/// drive, with the expansion's ordering.
+fn multiple_scales_vs_integration_section(ctx: &Context, s: &mut String) -> Result<()> {
+    let case = &ctx.inputs.wing;
     let _ = writeln!(
         s,
         "\n**Multiple scales vs time integration (steady tip amplitude at the drive)**\n"
@@ -160,7 +181,12 @@ pub fn verification_markdown(ctx: &Context) -> Result<String> {
             );
         }
     }
+    Ok(())
+}
 
+/// The integrator's tolerance: the `paper` configuration's steady first harmonic at 90 V
+/// at relative tolerances 1e-6 … 1e-10.
+fn integrator_tolerance_section(ctx: &Context, s: &mut String) -> Result<()> {
     let _ = writeln!(
         s,
         "\n**Integrator tolerance (`paper`, 90 V): steady first-harmonic amplitude**\n"
@@ -179,7 +205,13 @@ pub fn verification_markdown(ctx: &Context) -> Result<String> {
             st.stats.accepted_steps
         );
     }
+    Ok(())
+}
 
+/// The cycle average's convergence in the number of phase points, with where each
+/// configuration stalls.
+fn phase_points_section(ctx: &Context, s: &mut String) -> Result<()> {
+    let case = &ctx.inputs.wing;
     let aero = case.aero()?;
     let op = &aero.operating;
     let top = case
@@ -243,5 +275,5 @@ pub fn verification_markdown(ctx: &Context) -> Result<String> {
             }
         );
     }
-    Ok(s)
+    Ok(())
 }

@@ -280,7 +280,27 @@ pub fn load_bounds(source: &SourceText, targets: &PaperTargets) -> Result<Design
         ));
     }
 
-    let t = &raw.target;
+    let target = design_target(&c, &raw.target, targets)?;
+    let bounds = variable_bounds(&c, &raw.bounds)?;
+    let field_limit = field_limit(&c, &raw.field_limit)?;
+    let mass_budget = mass_budget(&c, &raw.mass_budget)?;
+    let search = search_settings(&c, &raw.search)?;
+    let bounds = DesignBounds {
+        file: source.name.clone(),
+        configuration: raw.configuration.clone(),
+        target,
+        bounds,
+        field_limit,
+        mass_budget,
+        search,
+    };
+    check_field_reachable(&bounds)?;
+    Ok(bounds)
+}
+
+/// The design's target: a quoted flapping angle of `paper_targets.toml`, with its source and
+/// the tolerances of the angle and of the peak.
+fn design_target(c: &Checker, t: &TargetFile, targets: &PaperTargets) -> Result<DesignTarget> {
     let key = match Key::parse(&t.key) {
         Some(k @ Key::FlapAngle(_)) => k,
         _ => {
@@ -303,10 +323,21 @@ pub fn load_bounds(source: &SourceText, targets: &PaperTargets) -> Result<Design
     }
     let tolerance = c.quantity("target.tolerance", &t.tolerance, &FRACTION)?;
     let peak_tolerance = c.quantity("target.peak_tolerance", &t.peak_tolerance, &FRACTION)?;
+    Ok(DesignTarget {
+        key: t.key.clone(),
+        flap_angle_deg: quoted.value,
+        source: format!("{} ({}: {})", t.source, targets.file, quoted.source),
+        tolerance,
+        peak_tolerance,
+    })
+}
 
+/// Every variable's bound, in [`Variable::ALL`]'s order; the patch must fit on every wing
+/// searched.
+fn variable_bounds(c: &Checker, raw: &BoundsFile) -> Result<Vec<Bound>> {
     let mut bounds = vec![];
     for v in Variable::ALL.iter().copied() {
-        bounds.push(bound(&c, v, raw.bounds.get(v))?);
+        bounds.push(bound(c, v, raw.get(v))?);
     }
     let get = |v: Variable| &bounds[v.index()];
     if get(Variable::PatchLength).max > get(Variable::WingLength).min {
@@ -319,9 +350,12 @@ pub fn load_bounds(source: &SourceText, targets: &PaperTargets) -> Result<Design
             ),
         ));
     }
+    Ok(bounds)
+}
 
-    let f = &raw.field_limit;
-    let field_limit = FieldLimit {
+/// The field limit: the PZT's coercive field and the derating fraction, with their sources.
+fn field_limit(c: &Checker, f: &FieldLimitFile) -> Result<FieldLimit> {
+    Ok(FieldLimit {
         coercive_field_v_m: c.quantity(
             "field_limit.coercive_field",
             &f.coercive_field,
@@ -329,10 +363,12 @@ pub fn load_bounds(source: &SourceText, targets: &PaperTargets) -> Result<Design
         )?,
         fraction: c.quantity("field_limit.fraction", &f.fraction, &DERATING)?,
         source: format!("{}; {}", f.coercive_field.source, f.fraction.source),
-    };
+    })
+}
 
-    let mass_budget_file = &raw.mass_budget;
-    let mass_budget = match mass_budget_file {
+/// The mass budget: the case file's wing, or a fixed mass, each with a source.
+fn mass_budget(c: &Checker, m: &MassBudgetFile) -> Result<MassBudget> {
+    Ok(match m {
         MassBudgetFile::CaseWing { source } => {
             if source.trim().is_empty() {
                 return Err(c.fail("mass_budget.source", "\"\"", "the budget needs a source"));
@@ -345,10 +381,13 @@ pub fn load_bounds(source: &SourceText, targets: &PaperTargets) -> Result<Design
             mass_kg: c.quantity("mass_budget.mass", mass, &envelope::MASS)?,
             source: mass.source.clone(),
         },
-    };
+    })
+}
 
-    let s = &raw.search;
-    let search = SearchSettings {
+/// The search's settings: the grid, the starts, the evaluations of one local search, the
+/// agreement of the starts and the trade-off's fractions.
+fn search_settings(c: &Checker, s: &SearchFile) -> Result<SearchSettings> {
+    Ok(SearchSettings {
         grid_points: c.count(
             "search.grid_points",
             s.grid_points,
@@ -371,25 +410,8 @@ pub fn load_bounds(source: &SourceText, targets: &PaperTargets) -> Result<Design
             "bounds the run time of one local search",
         )?,
         agreement: c.quantity("search.agreement", &s.agreement, &FRACTION)?,
-        tradeoff_fractions: tradeoff_fractions(&c, &s.tradeoff_fractions)?,
-    };
-    let bounds = DesignBounds {
-        file: source.name.clone(),
-        configuration: raw.configuration.clone(),
-        target: DesignTarget {
-            key: t.key.clone(),
-            flap_angle_deg: quoted.value,
-            source: format!("{} ({}: {})", t.source, targets.file, quoted.source),
-            tolerance,
-            peak_tolerance,
-        },
-        bounds,
-        field_limit,
-        mass_budget,
-        search,
-    };
-    check_field_reachable(&bounds)?;
-    Ok(bounds)
+        tradeoff_fractions: tradeoff_fractions(c, &s.tradeoff_fractions)?,
+    })
 }
 
 /// The bounds must admit the field limit: the lowest voltage across the thickest PZT,

@@ -3,10 +3,12 @@
 //! Makefile and the tests all run entries of [`REGISTRY`]; adding a figure is adding an entry
 //! (and its builder).
 
-mod beyond;
 mod claims;
+mod continuation;
+mod curves;
 mod explorer;
 mod flight;
+mod forms;
 mod micro;
 mod response;
 mod validity;
@@ -180,28 +182,28 @@ pub const REGISTRY: &[Entry] = &[
     Entry {
         name: "continuation_paper",
         what: "beyond the paper: periodic orbits of Eq. (11) by continuation, every multiple-scales branch, the backbone and slow sweeps, `paper`",
-        build: beyond::continuation_paper,
+        build: continuation::continuation_paper,
         uses_flight: false,
         reads: &[(Continuation, "paper"), (SlowSweep, "paper")],
     },
     Entry {
         name: "continuation_consistent",
         what: "beyond the paper: the same for `consistent`",
-        build: beyond::continuation_consistent,
+        build: continuation::continuation_consistent,
         uses_flight: false,
         reads: &[(Continuation, "consistent"), (SlowSweep, "consistent")],
     },
     Entry {
         name: "model_forms_paper",
         what: "beyond the paper: cubic single mode vs N modes vs the exact wing, over voltage at the drive and over frequency at the highest voltage, `paper`",
-        build: beyond::forms_paper,
+        build: forms::forms_paper,
         uses_flight: false,
         reads: forms_reads!("paper", ContinuationAllTerms),
     },
     Entry {
         name: "model_forms_consistent",
         what: "beyond the paper: the same for `consistent`",
-        build: beyond::forms_consistent,
+        build: forms::forms_consistent,
         uses_flight: false,
         reads: forms_reads!("consistent"),
     },

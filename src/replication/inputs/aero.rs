@@ -125,6 +125,32 @@ impl AeroInputs {
 /// Validate the `[aero]` table against the names of the structural configurations of the
 /// same file.
 pub fn validate_aero(c: &Checker, a: &AeroFile, structures: &[&str]) -> Result<AeroInputs> {
+    validate_constants(c, a)?;
+    let operating = validate_operating(c, &a.operating)?;
+    let phase_points = c.count(
+        "aero.operating.phase_points",
+        a.operating.phase_points,
+        8,
+        MAX_PHASE_POINTS,
+        "phase points of a cycle average",
+    )?;
+    let sampling = validate_sampling(c, &a.span)?;
+    let search = validate_search(c, &a.search, sampling)?;
+    let variants = validate_aero_variants(c, &a.variants, structures)?;
+    Ok(AeroInputs {
+        constants: a.constants.clone(),
+        sources: a.sources.clone(),
+        operating,
+        sampling,
+        phase_points,
+        search,
+        variants,
+    })
+}
+
+/// DeLaurier's constants within their rules and the air's within the envelope, every one
+/// with a source and every source naming one.
+fn validate_constants(c: &Checker, a: &AeroFile) -> Result<()> {
     if let Some(v) = a.constants.violations().into_iter().next() {
         return Err(v.in_file(c.file, "aero.constants"));
     }
@@ -160,7 +186,12 @@ pub fn validate_aero(c: &Checker, a: &AeroFile, structures: &[&str]) -> Result<A
             ));
         }
     }
-    let o = &a.operating;
+    Ok(())
+}
+
+/// The operating point and the sweeps of Figs. 11–15 (θa and the flight speed), each from
+/// below to above.
+fn validate_operating(c: &Checker, o: &OperatingFile) -> Result<Operating> {
     let k = |name: &str| format!("aero.operating.{name}");
     let speed = |name: &str, q: &Quantity| c.quantity(&k(name), q, &envelope::FLIGHT_SPEED);
     let angle = |name: &str, q: &Quantity| c.quantity(&k(name), q, &envelope::ANGLE);
@@ -180,7 +211,7 @@ pub fn validate_aero(c: &Checker, a: &AeroFile, structures: &[&str]) -> Result<A
             points: n,
         })
     };
-    let operating = Operating {
+    Ok(Operating {
         flight_speed_m_s: speed("flight_speed", &o.flight_speed)?,
         theta_a_rad: angle("theta_a", &o.theta_a)?,
         theta_a_check_rad: angle("theta_a_thrust_check", &o.theta_a_thrust_check)?,
@@ -196,15 +227,17 @@ pub fn validate_aero(c: &Checker, a: &AeroFile, structures: &[&str]) -> Result<A
             points("speed_sweep_points", o.speed_sweep_points)?,
             "speed_sweep_to",
         )?,
-    };
-    let phase_points = c.count(
-        &k("phase_points"),
-        o.phase_points,
-        8,
-        MAX_PHASE_POINTS,
-        "phase points of a cycle average",
-    )?;
-    let fraction = &a.span.section_fraction;
+    })
+}
+
+/// The strips of a span integral (`key` names them): 1 to [`MAX_STRIPS`].
+fn strips(c: &Checker, key: &str, n: usize) -> Result<usize> {
+    c.count(key, n, 1, MAX_STRIPS, "strips of the span integral")
+}
+
+/// The span sampling: the section's position along the span in (0, 1] and the strips.
+fn validate_sampling(c: &Checker, span: &SpanFile) -> Result<SpanSampling> {
+    let fraction = &span.section_fraction;
     c.unit("aero.span.section_fraction", fraction, "1")?;
     if !(fraction.value > 0.0 && fraction.value <= 1.0) {
         return Err(c.fail(
@@ -213,35 +246,50 @@ pub fn validate_aero(c: &Checker, a: &AeroFile, structures: &[&str]) -> Result<A
             "must be in (0, 1] (a position along the span over the length)",
         ));
     }
-    let strips =
-        |key: &str, n: usize| c.count(key, n, 1, MAX_STRIPS, "strips of the span integral");
-    let sampling = SpanSampling {
+    Ok(SpanSampling {
         section_fraction: fraction.value,
-        strips: strips("aero.span.strips", a.span.strips)?,
-        strip_rule: a.span.strip_rule,
-    };
-    let search = SearchSettings {
+        strips: strips(c, "aero.span.strips", span.strips)?,
+        strip_rule: span.strip_rule,
+    })
+}
+
+/// The option search's settings: its strips (else the span sampling's), the coarsening of
+/// its sweeps and its phase points.
+fn validate_search(
+    c: &Checker,
+    search: &SearchFile,
+    sampling: SpanSampling,
+) -> Result<SearchSettings> {
+    Ok(SearchSettings {
         sampling: SpanSampling {
-            strips: strips("aero.search.strips", a.search.strips)?,
+            strips: strips(c, "aero.search.strips", search.strips)?,
             ..sampling
         },
         sweep_coarsening: c.count(
             "aero.search.sweep_coarsening",
-            a.search.sweep_coarsening,
+            search.sweep_coarsening,
             1,
             100,
             "the search's sweeps have 1/coarsening of the points",
         )?,
         phase_points: c.count(
             "aero.search.phase_points",
-            a.search.phase_points,
+            search.phase_points,
             8,
             MAX_PHASE_POINTS,
             "phase points of the search's cycle averages",
         )?,
-    };
+    })
+}
+
+/// The aerodynamic configurations, each on a structural configuration of the file.
+fn validate_aero_variants(
+    c: &Checker,
+    raw: &BTreeMap<String, AeroVariantFile>,
+    structures: &[&str],
+) -> Result<BTreeMap<String, AeroVariantSpec>> {
     let mut variants = BTreeMap::new();
-    for (name, v) in &a.variants {
+    for (name, v) in raw {
         if !structures.contains(&v.structure.as_str()) {
             return Err(c.fail(
                 &format!("aero.variants.{name}.structure"),
@@ -261,13 +309,5 @@ pub fn validate_aero(c: &Checker, a: &AeroFile, structures: &[&str]) -> Result<A
             },
         );
     }
-    Ok(AeroInputs {
-        constants: a.constants.clone(),
-        sources: a.sources.clone(),
-        operating,
-        sampling,
-        phase_points,
-        search,
-        variants,
-    })
+    Ok(variants)
 }

@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use piezowing_model::error::{Error, Result};
 use piezowing_model::numerics::periodic::IntegrationSettings;
-use piezowing_model::structure::beam::{Actuation, Beam, Layer, Piezo};
+use piezowing_model::structure::beam::Beam;
 use piezowing_model::structure::model::DriveFrequency;
 use piezowing_model::structure::options::StructuralOptions;
 
@@ -16,65 +16,9 @@ use crate::inputs::aero::{validate_aero, AeroFile, AeroInputs};
 use crate::inputs::overrides::{parse_table_with, Overrides, EXCERPT_CHARS};
 use crate::inputs::quantity::{envelope, Checker, Quantity, QuantityList};
 use crate::inputs::source::{excerpt, SourceText};
+use crate::inputs::structure::{quoted_masses, validate_structure};
+pub use crate::inputs::structure::{ActuationFile, LayerFile, PiezoFile, StructureFile};
 use crate::quantities::Quantity as Key;
-
-/// One elastic layer (the substrate wing or beam).
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct LayerFile {
-    pub youngs_modulus: Quantity,
-    pub length: Quantity,
-    pub width: Quantity,
-    pub thickness: Quantity,
-    pub density: Quantity,
-    pub poissons_ratio: Quantity,
-    #[serde(default)]
-    pub quoted_mass: Option<Quantity>,
-}
-
-/// How the piezoelectric layer's actuation strength is given.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
-pub enum ActuationFile {
-    /// Strain coefficient d31 (m/V): PZT-5H in Table 2.
-    D31 { d31: Quantity },
-    /// Coupling coefficient h31 (V/m, "500 MV/m" in Table 1) with the clamped permittivity
-    /// (F/m) that turns it into the stress coefficient e31 = h31 · ε33.
-    H31 {
-        h31: Quantity,
-        permittivity: Quantity,
-    },
-}
-
-/// The piezoelectric patch: a layer plus where it starts and how it actuates.
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct PiezoFile {
-    pub youngs_modulus: Quantity,
-    /// l1 of Eq. (4): where the patch starts, measured from the clamped root.
-    pub start: Quantity,
-    pub length: Quantity,
-    pub width: Quantity,
-    pub thickness: Quantity,
-    pub density: Quantity,
-    pub poissons_ratio: Quantity,
-    #[serde(default)]
-    pub quoted_mass: Option<Quantity>,
-    pub actuation: ActuationFile,
-    /// The layer's coercive field (V/m): the drive field V/t_p is checked against it.
-    #[serde(default)]
-    pub coercive_field: Option<Quantity>,
-}
-
-#[derive(Debug, Clone, Deserialize, Serialize)]
-#[serde(deny_unknown_fields)]
-pub struct StructureFile {
-    pub substrate: LayerFile,
-    pub piezo: PiezoFile,
-    /// Recorded from Table 1 but not modelled (the paper gives no tip-mass length or mass).
-    #[serde(default)]
-    pub tip_mass_width: Option<Quantity>,
-}
 
 #[derive(Debug, Clone, Deserialize, Serialize)]
 #[serde(deny_unknown_fields)]
@@ -259,26 +203,6 @@ pub fn load_case_file_with(source: &SourceText, overrides: &Overrides) -> Result
     Ok(raw)
 }
 
-/// The quantities of one layer, checked against the envelope.
-fn layer(c: &Checker, prefix: &str, q: [&Quantity; 6], mass: Option<&Quantity>) -> Result<Layer> {
-    let [e, l, b, t, rho, nu] = q;
-    c.quantity(&format!("{prefix}.poissons_ratio"), nu, &envelope::POISSON)?;
-    if let Some(m) = mass {
-        c.quantity(&format!("{prefix}.quoted_mass"), m, &envelope::MASS)?;
-    }
-    Ok(Layer {
-        youngs_modulus_pa: c.quantity(
-            &format!("{prefix}.youngs_modulus"),
-            e,
-            &envelope::YOUNGS_MODULUS,
-        )?,
-        length_m: c.quantity(&format!("{prefix}.length"), l, &envelope::LENGTH)?,
-        width_m: c.quantity(&format!("{prefix}.width"), b, &envelope::LENGTH)?,
-        thickness_m: c.quantity(&format!("{prefix}.thickness"), t, &envelope::THICKNESS)?,
-        density_kg_m3: c.quantity(&format!("{prefix}.density"), rho, &envelope::DENSITY)?,
-    })
-}
-
 /// The open interval of `integration.relative_tolerance`.
 pub const RELATIVE_TOLERANCE: (f64, f64) = (1e-14, 0.1);
 /// The open interval of `integration.absolute_tolerance` (times the static deflection).
@@ -298,108 +222,35 @@ pub fn validate_case(file: &str, raw: &CaseFile) -> Result<Case> {
 
 /// [`validate_case`] with a checker that knows where each changed key's value came from.
 fn validate_checked(c: &Checker, raw: &CaseFile) -> Result<Case> {
-    let file = c.file;
-    let s = &raw.structure;
-    let b = &s.substrate;
-    let substrate = layer(
-        c,
-        "structure.substrate",
-        [
-            &b.youngs_modulus,
-            &b.length,
-            &b.width,
-            &b.thickness,
-            &b.density,
-            &b.poissons_ratio,
-        ],
-        b.quoted_mass.as_ref(),
-    )?;
-    let p = &s.piezo;
-    let piezo_layer = layer(
-        c,
-        "structure.piezo",
-        [
-            &p.youngs_modulus,
-            &p.length,
-            &p.width,
-            &p.thickness,
-            &p.density,
-            &p.poissons_ratio,
-        ],
-        p.quoted_mass.as_ref(),
-    )?;
-    let start = c.quantity("structure.piezo.start", &p.start, &envelope::START)?;
-    if start + piezo_layer.length_m > substrate.length_m * (1.0 + 1e-12) {
-        return Err(c.fail(
-            "structure.piezo.length",
-            piezo_layer.length_m,
-            format!(
-                "must be in (0, structure.substrate.length - structure.piezo.start] = (0, {} m]",
-                substrate.length_m - start
-            ),
-        ));
-    }
-    if piezo_layer.width_m > substrate.width_m * (1.0 + 1e-12) {
-        return Err(c.fail(
-            "structure.piezo.width",
-            piezo_layer.width_m,
-            format!(
-                "must be in (0, structure.substrate.width] = (0, {} m]",
-                substrate.width_m
-            ),
-        ));
-    }
-    let actuation = match &p.actuation {
-        ActuationFile::D31 { d31 } => {
-            signed_coefficient(
-                c,
-                "structure.piezo.actuation.d31",
-                "d31",
-                d31,
-                &envelope::D31,
-            )?;
-            Actuation::D31 { d31_m_v: d31.value }
-        }
-        ActuationFile::H31 { h31, permittivity } => {
-            signed_coefficient(
-                c,
-                "structure.piezo.actuation.h31",
-                "h31",
-                h31,
-                &envelope::H31,
-            )?;
-            Actuation::H31 {
-                h31_v_m: h31.value,
-                permittivity_f_m: c.quantity(
-                    "structure.piezo.actuation.permittivity",
-                    permittivity,
-                    &envelope::PERMITTIVITY,
-                )?,
-            }
-        }
-    };
-    let coercive_field_v_m = match &p.coercive_field {
-        Some(q) => Some(c.quantity(
-            "structure.piezo.coercive_field",
-            q,
-            &envelope::COERCIVE_FIELD,
+    let beam = validate_structure(c, &raw.structure)?;
+    let drive = validate_drive(c, &raw.drive)?;
+    let integration = validate_integration(c, &raw.integration)?;
+    let variants = validate_variants(c, &raw.variants)?;
+    let aero = match &raw.aero {
+        Some(a) => Some(validate_aero(
+            c,
+            a,
+            &variants.keys().map(String::as_str).collect::<Vec<_>>(),
         )?),
         None => None,
     };
-    if let Some(w) = &s.tip_mass_width {
-        c.quantity("structure.tip_mass_width", w, &envelope::LENGTH)?;
-    }
-    let beam = Beam {
-        substrate,
-        piezo: Piezo {
-            layer: piezo_layer,
-            start_m: start,
-            actuation,
-            coercive_field_v_m,
-        },
-    };
+    let quoted_masses_kg = quoted_masses(c, &raw.structure, &beam);
+    Ok(Case {
+        file: c.file.to_string(),
+        title: raw.title.clone(),
+        beam,
+        drive,
+        integration,
+        variants,
+        quoted_masses_kg,
+        aero,
+        warnings: c.take_warnings(),
+    })
+}
 
-    let d = &raw.drive;
+/// The `[drive]` table: exactly one of the frequency (Hz) and the ratio to the first natural
+/// frequency, and the voltages (V), each within the envelope.
+fn validate_drive(c: &Checker, d: &DriveFile) -> Result<Drive> {
     let frequency = match (&d.frequency, &d.frequency_ratio) {
         (Some(f), None) => {
             DriveFrequency::Hz(c.quantity("drive.frequency", f, &envelope::FREQUENCY)?)
@@ -438,16 +289,19 @@ fn validate_checked(c: &Checker, raw: &CaseFile) -> Result<Case> {
             &envelope::VOLTAGE,
         )?;
     }
-    let drive = Drive {
+    Ok(Drive {
         frequency,
         voltages_v: d.voltages.values.clone(),
-    };
+    })
+}
 
-    let i = &raw.integration;
+/// The `[integration]` table: the tolerances within their open intervals, the counts within
+/// their ranges.
+fn validate_integration(c: &Checker, i: &IntegrationFile) -> Result<IntegrationSettings> {
     let open = |key: &str, x: f64, (lo, hi): (f64, f64)| c.open(key, x, lo, hi);
     let count =
         |key: &str, n: usize, (lo, hi, why): (usize, usize, &str)| c.count(key, n, lo, hi, why);
-    let integration = IntegrationSettings {
+    Ok(IntegrationSettings {
         relative_tolerance: open(
             "integration.relative_tolerance",
             i.relative_tolerance,
@@ -469,51 +323,21 @@ fn validate_checked(c: &Checker, raw: &CaseFile) -> Result<Case> {
             i.samples_per_cycle,
             SAMPLES_PER_CYCLE,
         )?,
-    };
+    })
+}
 
-    if raw.variants.is_empty() {
+/// The named configurations: at least one, each with its damping.
+fn validate_variants(
+    c: &Checker,
+    raw: &BTreeMap<String, VariantFile>,
+) -> Result<BTreeMap<String, VariantSpec>> {
+    if raw.is_empty() {
         return Err(c.fail("variants", "{}", "at least one configuration is needed"));
     }
     let mut variants = BTreeMap::new();
-    for (name, v) in &raw.variants {
+    for (name, v) in raw {
         let key = format!("variants.{name}.damping");
-        let damping = match &v.damping {
-            DampingFile::Fixed { ratio } => DampingSpec::Fixed {
-                ratio: c.quantity(&format!("{key}.ratio"), ratio, &envelope::DAMPING_RATIO)?,
-            },
-            DampingFile::Calibrated {
-                target,
-                ratio_min,
-                ratio_max,
-            } => {
-                if !(ratio_min.is_finite()
-                    && ratio_max.is_finite()
-                    && *ratio_min > 0.0
-                    && ratio_min < ratio_max
-                    && *ratio_max < 1.0)
-                {
-                    return Err(c.fail(
-                        &format!("{key}.ratio_min/ratio_max"),
-                        format!("{ratio_min}/{ratio_max}"),
-                        "need 0 < ratio_min < ratio_max < 1",
-                    ));
-                }
-                let target = match Key::parse(target) {
-                    Some(k @ Key::TipAmplitude(_)) => k,
-                    _ => {
-                        return Err(c.fail(
-                            &format!("{key}.target"),
-                            format!("{target:?}"),
-                            "must be a tip_amplitude_<N>V key of paper_targets.toml",
-                        ))
-                    }
-                };
-                DampingSpec::Calibrated {
-                    target,
-                    bracket: (*ratio_min, *ratio_max),
-                }
-            }
-        };
+        let damping = validate_damping(c, &key, &v.damping)?;
         variants.insert(
             name.clone(),
             VariantSpec {
@@ -523,73 +347,47 @@ fn validate_checked(c: &Checker, raw: &CaseFile) -> Result<Case> {
             },
         );
     }
-    let aero = match &raw.aero {
-        Some(a) => Some(validate_aero(
-            c,
-            a,
-            &variants.keys().map(String::as_str).collect::<Vec<_>>(),
-        )?),
-        None => None,
-    };
-    // A quoted mass is the paper's (Table 2) and equals density × volume of its layer; a
-    // changed layer (a --set of its size or density) keeps the quoted mass in the payload, so
-    // the run says that the two no longer agree.
-    let quoted = |key: &str, q: Option<&Quantity>, layer_kg: f64| {
-        let q = q?;
-        if (q.value - layer_kg).abs() > QUOTED_MASS_TOLERANCE * layer_kg {
-            c.warn(format!(
-                "{key} = {:.4e} kg is not the layer's density × volume = {layer_kg:.4e} kg: the \
-                 payload (Fig. 15) uses the quoted mass; change or remove it with the layer",
-                q.value
-            ));
+    Ok(variants)
+}
+
+/// A configuration's damping (`key` names it): a fixed ratio, or a calibration to a quoted tip
+/// within a bracket 0 < ratio_min < ratio_max < 1.
+fn validate_damping(c: &Checker, key: &str, damping: &DampingFile) -> Result<DampingSpec> {
+    Ok(match damping {
+        DampingFile::Fixed { ratio } => DampingSpec::Fixed {
+            ratio: c.quantity(&format!("{key}.ratio"), ratio, &envelope::DAMPING_RATIO)?,
+        },
+        DampingFile::Calibrated {
+            target,
+            ratio_min,
+            ratio_max,
+        } => {
+            if !(ratio_min.is_finite()
+                && ratio_max.is_finite()
+                && *ratio_min > 0.0
+                && ratio_min < ratio_max
+                && *ratio_max < 1.0)
+            {
+                return Err(c.fail(
+                    &format!("{key}.ratio_min/ratio_max"),
+                    format!("{ratio_min}/{ratio_max}"),
+                    "need 0 < ratio_min < ratio_max < 1",
+                ));
+            }
+            let target = match Key::parse(target) {
+                Some(k @ Key::TipAmplitude(_)) => k,
+                _ => {
+                    return Err(c.fail(
+                        &format!("{key}.target"),
+                        format!("{target:?}"),
+                        "must be a tip_amplitude_<N>V key of paper_targets.toml",
+                    ))
+                }
+            };
+            DampingSpec::Calibrated {
+                target,
+                bracket: (*ratio_min, *ratio_max),
+            }
         }
-        Some(q.value)
-    };
-    let quoted_masses_kg = (
-        quoted(
-            "structure.substrate.quoted_mass",
-            s.substrate.quoted_mass.as_ref(),
-            beam.substrate.mass_kg(),
-        ),
-        quoted(
-            "structure.piezo.quoted_mass",
-            p.quoted_mass.as_ref(),
-            beam.piezo.layer.mass_kg(),
-        ),
-    );
-    Ok(Case {
-        file: file.to_string(),
-        title: raw.title.clone(),
-        beam,
-        drive,
-        integration,
-        variants,
-        quoted_masses_kg,
-        aero,
-        warnings: c.take_warnings(),
     })
-}
-
-/// Relative difference beyond which a quoted mass and density × volume disagree.
-const QUOTED_MASS_TOLERANCE: f64 = 1e-6;
-
-/// A piezoelectric coefficient of either sign: its unit, and its magnitude against `rule`.
-fn signed_coefficient(
-    c: &Checker,
-    key: &str,
-    symbol: &str,
-    q: &Quantity,
-    rule: &crate::inputs::quantity::Rule,
-) -> Result<()> {
-    c.unit(key, q, rule.unit)?;
-    c.value(key, q.value.abs(), rule)
-        .map_err(|_| c.fail(key, q.value, format!("|{symbol}| {}", rule_text(rule))))?;
-    Ok(())
-}
-
-fn rule_text(r: &crate::inputs::quantity::Rule) -> String {
-    format!(
-        "must be in ({}, {}] {} ({})",
-        r.min, r.max, r.unit, r.reason
-    )
 }

@@ -193,181 +193,13 @@ impl FigureSettings {
             message: excerpt(&e.to_string(), EXCERPT_CHARS),
         })?;
         let c = Checker::new(&source.name);
-        let history = |key: &str, h: &HistoryFile| -> Result<HistorySettings> {
-            let cycles = c.count(
-                &format!("{key}.cycles_shown"),
-                h.cycles_shown,
-                1,
-                10_000,
-                "cycles drawn",
-            )?;
-            let samples = c.count(
-                &format!("{key}.samples_per_cycle"),
-                h.samples_per_cycle,
-                8,
-                4096,
-                "samples per drawn cycle",
-            )?;
-            if cycles * samples > MAX_HISTORY_SAMPLES {
-                return Err(c.fail(
-                    &format!("{key}.cycles_shown"),
-                    cycles,
-                    format!(
-                        "cycles_shown x samples_per_cycle must be at most {MAX_HISTORY_SAMPLES}"
-                    ),
-                ));
-            }
-            Ok(HistorySettings {
-                cycles_shown: cycles,
-                samples_per_cycle: samples,
-            })
-        };
         let f = &raw.frequency_response;
-        let from = c.quantity("frequency_response.from", &f.from, &envelope::FREQUENCY)?;
-        let to = c.quantity("frequency_response.to", &f.to, &envelope::FREQUENCY)?;
-        let consistent_to = c.quantity(
-            "frequency_response.consistent_to",
-            &f.consistent_to,
-            &envelope::FREQUENCY,
-        )?;
-        for (key, end) in [
-            ("frequency_response.to", to),
-            ("frequency_response.consistent_to", consistent_to),
-        ] {
-            if end <= from {
-                return Err(c.fail(
-                    key,
-                    end,
-                    format!("must be above frequency_response.from = {from} Hz"),
-                ));
-            }
-        }
-        let b = &raw.beyond;
-        let hz =
-            |key: &str, q: &Quantity| c.quantity(&format!("beyond.{key}"), q, &envelope::FREQUENCY);
-        let window = |from: (&str, &Quantity), to: (&str, &Quantity)| -> Result<Window> {
-            let (f, t) = (hz(from.0, from.1)?, hz(to.0, to.1)?);
-            if t <= f {
-                return Err(c.fail(
-                    &format!("beyond.{}", to.0),
-                    t,
-                    format!("must be above beyond.{} = {f} Hz", from.0),
-                ));
-            }
-            Ok(Window {
-                from_hz: f,
-                to_hz: t,
-            })
-        };
-        let step = |key: &str, q: &Quantity, w: &Window| -> Result<f64> {
-            let s = hz(key, q)?;
-            if (w.to_hz - w.from_hz) / s > 5000.0 {
-                return Err(c.fail(
-                    &format!("beyond.{key}"),
-                    s,
-                    "gives more than 5000 steps over its range",
-                ));
-            }
-            Ok(s)
-        };
-        let continuation = window(
-            ("continuation_from", &b.continuation_from),
-            ("continuation_to", &b.continuation_to),
-        )?;
-        let sweep = [
-            window(
-                ("sweep_from_paper", &b.sweep_from_paper),
-                ("sweep_to_paper", &b.sweep_to_paper),
-            )?,
-            window(
-                ("sweep_from_consistent", &b.sweep_from_consistent),
-                ("sweep_to_consistent", &b.sweep_to_consistent),
-            )?,
-        ];
-        let win = [
-            window(
-                ("window_from_paper", &b.window_from_paper),
-                ("window_to_paper", &b.window_to_paper),
-            )?,
-            window(
-                ("window_from_consistent", &b.window_from_consistent),
-                ("window_to_consistent", &b.window_to_consistent),
-            )?,
-        ];
-        let voltage_step_v =
-            c.quantity("beyond.voltage_step", &b.voltage_step, &envelope::VOLTAGE)?;
-        let voltage_to_v = c.quantity("beyond.voltage_to", &b.voltage_to, &envelope::VOLTAGE)?;
-        let cubic_voltage_step_v = c.quantity(
-            "beyond.cubic_voltage_step",
-            &b.cubic_voltage_step,
-            &envelope::VOLTAGE,
-        )?;
-        for (key, step) in [
-            ("beyond.voltage_step", voltage_step_v),
-            ("beyond.cubic_voltage_step", cubic_voltage_step_v),
-        ] {
-            if voltage_to_v / step > 200.0 {
-                return Err(c.fail(key, step, "gives more than 200 voltages"));
-            }
-        }
-        let beyond = BeyondSettings {
-            continuation,
-            sweep_step_hz: step("sweep_step", &b.sweep_step, &sweep[0])
-                .and_then(|s| step("sweep_step", &b.sweep_step, &sweep[1]).map(|_| s))?,
-            sweep,
-            response_step_hz: step("response_step", &b.response_step, &win[0])
-                .and_then(|s| step("response_step", &b.response_step, &win[1]).map(|_| s))?,
-            window: win,
-            voltage_step_v,
-            voltage_to_v,
-            cubic_voltage_step_v,
-            links: c.count("beyond.links", b.links, 4, 256, "links of the exact wing")?,
-            response_links: c.count(
-                "beyond.response_links",
-                b.response_links,
-                4,
-                256,
-                "links of the exact wing's responses",
-            )?,
-            modes: c.count(
-                "beyond.modes",
-                b.modes,
-                1,
-                8,
-                "modes of the N-mode responses",
-            )?,
-            // At least 3: the convergence check compares N with N − 1 from N = 3 (the change
-            // from 1 to 2 is the single-mode truncation itself).
-            max_modes: c.count(
-                "beyond.max_modes",
-                b.max_modes,
-                piezowing_model::structure::multimode::convergence::CONVERGENCE_FIRST_CHECKED,
-                piezowing_model::structure::multimode::MAX_MODES,
-                "modes of the convergence table",
-            )?,
-        };
+        let (from, to, consistent_to) = frequency_range(&c, f)?;
+        let beyond = beyond_settings(&c, &raw.beyond)?;
         let settings = Self {
-            fig06_07: history("fig06_07", &raw.fig06_07)?,
-            fig08: history("fig08", &raw.fig08)?,
-            fig10: Fig10Settings {
-                dragonfly_frequency_hz: c.quantity(
-                    "fig10.dragonfly_frequency",
-                    &raw.fig10.dragonfly_frequency,
-                    &envelope::FREQUENCY,
-                )?,
-                dragonfly_amplitude_rad: c.quantity(
-                    "fig10.dragonfly_amplitude",
-                    &raw.fig10.dragonfly_amplitude,
-                    &envelope::ANGLE,
-                )?,
-                samples_per_cycle: c.count(
-                    "fig10.samples_per_cycle",
-                    raw.fig10.samples_per_cycle,
-                    8,
-                    4096,
-                    "samples of the drawn cycle",
-                )?,
-            },
+            fig06_07: history(&c, "fig06_07", &raw.fig06_07)?,
+            fig08: history(&c, "fig08", &raw.fig08)?,
+            fig10: fig10_settings(&c, &raw.fig10)?,
             frequency_response: FrequencyResponseSettings {
                 from_hz: from,
                 to_hz: to,
@@ -381,44 +213,243 @@ impl FigureSettings {
                 )?,
             },
             beyond,
-            validity_map: {
-                let m = &raw.validity_map;
-                let from = c.quantity("validity_map.from", &m.from, &envelope::FREQUENCY)?;
-                let to = c.quantity("validity_map.to", &m.to, &envelope::FREQUENCY)?;
-                if to <= from {
-                    return Err(c.fail(
-                        "validity_map.to",
-                        to,
-                        format!("must be above validity_map.from = {from} Hz"),
-                    ));
-                }
-                ValidityMapSettings {
-                    window: Window {
-                        from_hz: from,
-                        to_hz: to,
-                    },
-                    frequencies: c.count(
-                        "validity_map.frequencies",
-                        m.frequencies,
-                        2,
-                        200,
-                        "columns of the map",
-                    )?,
-                    voltage_to_v: c.quantity(
-                        "validity_map.voltage_to",
-                        &m.voltage_to,
-                        &envelope::VOLTAGE,
-                    )?,
-                    voltages: c.count(
-                        "validity_map.voltages",
-                        m.voltages,
-                        2,
-                        200,
-                        "rows of the map",
-                    )?,
-                }
-            },
+            validity_map: validity_map_settings(&c, &raw.validity_map)?,
         };
         Ok(settings)
     }
+}
+
+/// A time history's settings (`key` names its table): cycles and samples per cycle, their
+/// product at most [`MAX_HISTORY_SAMPLES`].
+fn history(c: &Checker, key: &str, h: &HistoryFile) -> Result<HistorySettings> {
+    let cycles = c.count(
+        &format!("{key}.cycles_shown"),
+        h.cycles_shown,
+        1,
+        10_000,
+        "cycles drawn",
+    )?;
+    let samples = c.count(
+        &format!("{key}.samples_per_cycle"),
+        h.samples_per_cycle,
+        8,
+        4096,
+        "samples per drawn cycle",
+    )?;
+    if cycles * samples > MAX_HISTORY_SAMPLES {
+        return Err(c.fail(
+            &format!("{key}.cycles_shown"),
+            cycles,
+            format!("cycles_shown x samples_per_cycle must be at most {MAX_HISTORY_SAMPLES}"),
+        ));
+    }
+    Ok(HistorySettings {
+        cycles_shown: cycles,
+        samples_per_cycle: samples,
+    })
+}
+
+/// The frequency response's range (Hz): from, to, and the `consistent` configuration's end,
+/// both ends above the start.
+fn frequency_range(c: &Checker, f: &FrequencyResponseFile) -> Result<(f64, f64, f64)> {
+    let from = c.quantity("frequency_response.from", &f.from, &envelope::FREQUENCY)?;
+    let to = c.quantity("frequency_response.to", &f.to, &envelope::FREQUENCY)?;
+    let consistent_to = c.quantity(
+        "frequency_response.consistent_to",
+        &f.consistent_to,
+        &envelope::FREQUENCY,
+    )?;
+    for (key, end) in [
+        ("frequency_response.to", to),
+        ("frequency_response.consistent_to", consistent_to),
+    ] {
+        if end <= from {
+            return Err(c.fail(
+                key,
+                end,
+                format!("must be above frequency_response.from = {from} Hz"),
+            ));
+        }
+    }
+    Ok((from, to, consistent_to))
+}
+
+/// A frequency of the `[beyond]` table (Hz).
+fn beyond_hz(c: &Checker, key: &str, q: &Quantity) -> Result<f64> {
+    c.quantity(&format!("beyond.{key}"), q, &envelope::FREQUENCY)
+}
+
+/// A window of the `[beyond]` table from its two keys, its end above its start.
+fn beyond_window(c: &Checker, from: (&str, &Quantity), to: (&str, &Quantity)) -> Result<Window> {
+    let (f, t) = (beyond_hz(c, from.0, from.1)?, beyond_hz(c, to.0, to.1)?);
+    if t <= f {
+        return Err(c.fail(
+            &format!("beyond.{}", to.0),
+            t,
+            format!("must be above beyond.{} = {f} Hz", from.0),
+        ));
+    }
+    Ok(Window {
+        from_hz: f,
+        to_hz: t,
+    })
+}
+
+/// A frequency step of the `[beyond]` table over `w`: at most 5000 steps.
+fn beyond_step(c: &Checker, key: &str, q: &Quantity, w: &Window) -> Result<f64> {
+    let s = beyond_hz(c, key, q)?;
+    if (w.to_hz - w.from_hz) / s > 5000.0 {
+        return Err(c.fail(
+            &format!("beyond.{key}"),
+            s,
+            "gives more than 5000 steps over its range",
+        ));
+    }
+    Ok(s)
+}
+
+/// The voltages of the `[beyond]` table (V): the step, the end and the cubic model's step,
+/// each step giving at most 200 voltages.
+fn beyond_voltages(c: &Checker, b: &BeyondFile) -> Result<(f64, f64, f64)> {
+    let voltage_step_v = c.quantity("beyond.voltage_step", &b.voltage_step, &envelope::VOLTAGE)?;
+    let voltage_to_v = c.quantity("beyond.voltage_to", &b.voltage_to, &envelope::VOLTAGE)?;
+    let cubic_voltage_step_v = c.quantity(
+        "beyond.cubic_voltage_step",
+        &b.cubic_voltage_step,
+        &envelope::VOLTAGE,
+    )?;
+    for (key, step) in [
+        ("beyond.voltage_step", voltage_step_v),
+        ("beyond.cubic_voltage_step", cubic_voltage_step_v),
+    ] {
+        if voltage_to_v / step > 200.0 {
+            return Err(c.fail(key, step, "gives more than 200 voltages"));
+        }
+    }
+    Ok((voltage_step_v, voltage_to_v, cubic_voltage_step_v))
+}
+
+/// The `[beyond]` table: the windows of the continuation, the sweeps and the responses, their
+/// steps, the voltages, and the links and modes of the models beyond the cubic single mode.
+fn beyond_settings(c: &Checker, b: &BeyondFile) -> Result<BeyondSettings> {
+    let window = |from, to| beyond_window(c, from, to);
+    let step = |key: &str, q: &Quantity, w: &Window| beyond_step(c, key, q, w);
+    let continuation = window(
+        ("continuation_from", &b.continuation_from),
+        ("continuation_to", &b.continuation_to),
+    )?;
+    let sweep = [
+        window(
+            ("sweep_from_paper", &b.sweep_from_paper),
+            ("sweep_to_paper", &b.sweep_to_paper),
+        )?,
+        window(
+            ("sweep_from_consistent", &b.sweep_from_consistent),
+            ("sweep_to_consistent", &b.sweep_to_consistent),
+        )?,
+    ];
+    let win = [
+        window(
+            ("window_from_paper", &b.window_from_paper),
+            ("window_to_paper", &b.window_to_paper),
+        )?,
+        window(
+            ("window_from_consistent", &b.window_from_consistent),
+            ("window_to_consistent", &b.window_to_consistent),
+        )?,
+    ];
+    let (voltage_step_v, voltage_to_v, cubic_voltage_step_v) = beyond_voltages(c, b)?;
+    Ok(BeyondSettings {
+        continuation,
+        sweep_step_hz: step("sweep_step", &b.sweep_step, &sweep[0])
+            .and_then(|s| step("sweep_step", &b.sweep_step, &sweep[1]).map(|_| s))?,
+        sweep,
+        response_step_hz: step("response_step", &b.response_step, &win[0])
+            .and_then(|s| step("response_step", &b.response_step, &win[1]).map(|_| s))?,
+        window: win,
+        voltage_step_v,
+        voltage_to_v,
+        cubic_voltage_step_v,
+        links: c.count("beyond.links", b.links, 4, 256, "links of the exact wing")?,
+        response_links: c.count(
+            "beyond.response_links",
+            b.response_links,
+            4,
+            256,
+            "links of the exact wing's responses",
+        )?,
+        modes: c.count(
+            "beyond.modes",
+            b.modes,
+            1,
+            8,
+            "modes of the N-mode responses",
+        )?,
+        // At least 3: the convergence check compares N with N − 1 from N = 3 (the change
+        // from 1 to 2 is the single-mode truncation itself).
+        max_modes: c.count(
+            "beyond.max_modes",
+            b.max_modes,
+            piezowing_model::structure::multimode::convergence::CONVERGENCE_FIRST_CHECKED,
+            piezowing_model::structure::multimode::MAX_MODES,
+            "modes of the convergence table",
+        )?,
+    })
+}
+
+/// Fig. 10's dragonfly reference: its frequency, its amplitude and the drawn cycle's samples.
+fn fig10_settings(c: &Checker, f: &Fig10File) -> Result<Fig10Settings> {
+    Ok(Fig10Settings {
+        dragonfly_frequency_hz: c.quantity(
+            "fig10.dragonfly_frequency",
+            &f.dragonfly_frequency,
+            &envelope::FREQUENCY,
+        )?,
+        dragonfly_amplitude_rad: c.quantity(
+            "fig10.dragonfly_amplitude",
+            &f.dragonfly_amplitude,
+            &envelope::ANGLE,
+        )?,
+        samples_per_cycle: c.count(
+            "fig10.samples_per_cycle",
+            f.samples_per_cycle,
+            8,
+            4096,
+            "samples of the drawn cycle",
+        )?,
+    })
+}
+
+/// The validity map's frequency window, its columns, its voltages and its rows.
+fn validity_map_settings(c: &Checker, m: &ValidityMapFile) -> Result<ValidityMapSettings> {
+    let from = c.quantity("validity_map.from", &m.from, &envelope::FREQUENCY)?;
+    let to = c.quantity("validity_map.to", &m.to, &envelope::FREQUENCY)?;
+    if to <= from {
+        return Err(c.fail(
+            "validity_map.to",
+            to,
+            format!("must be above validity_map.from = {from} Hz"),
+        ));
+    }
+    Ok(ValidityMapSettings {
+        window: Window {
+            from_hz: from,
+            to_hz: to,
+        },
+        frequencies: c.count(
+            "validity_map.frequencies",
+            m.frequencies,
+            2,
+            200,
+            "columns of the map",
+        )?,
+        voltage_to_v: c.quantity("validity_map.voltage_to", &m.voltage_to, &envelope::VOLTAGE)?,
+        voltages: c.count(
+            "validity_map.voltages",
+            m.voltages,
+            2,
+            200,
+            "rows of the map",
+        )?,
+    })
 }

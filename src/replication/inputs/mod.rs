@@ -8,6 +8,7 @@
 //! | [`flags`] | every dedicated flag of the command line and the rule it passes |
 //! | [`quantity`] | `{ value, unit, source }`, the checker and the plausibility envelope |
 //! | [`case`] | a case file: structure, drive, integration, configurations |
+//! | [`structure`] | its `[structure]` table: the substrate and the patch |
 //! | [`aero`] | its `[aero]` table |
 //! | [`targets`] | the paper's quoted numbers |
 //! | [`uncertainty`] | the uncertain inputs of a sensitivity study |
@@ -23,5 +24,6 @@ pub mod flags;
 pub mod overrides;
 pub mod quantity;
 pub mod source;
+pub mod structure;
 pub mod targets;
 pub mod uncertainty;

@@ -199,66 +199,95 @@ pub fn register(ctx: &Context) -> Result<String> {
     let base = headline_triplets(ctx, &[])?;
     let rows: Vec<(Vec<String>, Vec<String>)> = wing_inputs
         .par_iter()
-        .map(|input| {
-            let steps: Vec<Option<f64>> = [-1.0, 1.0]
-                .iter()
-                .map(|&sign| {
-                    if input.value != 0.0 {
-                        Some(input.value * (1.0 + sign * RELATIVE_STEP))
-                    } else {
-                        absolute_step(&input.unit).map(|d| sign * d)
-                    }
-                })
-                .collect();
-            let results: Vec<Option<std::result::Result<Vec<[f64; 3]>, String>>> = steps
-                .iter()
-                .map(|s| {
-                    s.map(|x| {
-                        headline_triplets(ctx, &[format!("{}={x:e}", input.key)])
-                            .map_err(|e| why_not(&e))
-                    })
-                })
-                .collect();
-            let mut row = vec![
-                format!("`{}`", input.key),
-                // A dimensionless value, or one whose unit is in its key, shows no unit.
-                match input.unit.as_str() {
-                    "1" | "SI" | "" => fmt_sig(input.value),
-                    unit => format!("{} {unit}", fmt_sig(input.value)),
-                },
-                if input.value == 0.0 {
-                    absolute_step(&input.unit)
-                        .map(|d| format!("±{} {}", fmt_sig(d), input.unit))
-                        .unwrap_or_else(|| "—".into())
-                } else {
-                    format!("±{:.0}%", 100.0 * RELATIVE_STEP)
-                },
-            ];
-            let failures: Vec<String> = results
-                .iter()
-                .zip(&steps)
-                .filter_map(|(r, x)| match (r, x) {
-                    (Some(Err(e)), Some(x)) => {
-                        Some(format!("{} = {}: {e}", input.key, fmt_sig(*x)))
-                    }
-                    _ => None,
-                })
-                .collect();
-            for (c, _) in CONFIGURATIONS.iter().enumerate() {
-                for k in 0..3 {
-                    let deltas: Vec<Option<std::result::Result<f64, ()>>> = results
-                        .iter()
-                        .map(|r| {
-                            r.as_ref()
-                                .map(|r| r.as_ref().map(|t| t[c][k] - base[c][k]).map_err(|_| ()))
-                        })
-                        .collect();
-                    row.push(delta_cell(&deltas));
-                }
+        .map(|input| input_row(ctx, input, &base))
+        .collect();
+    let (rows, notes) = numbered_failures(rows);
+    let mut s = markdown_table(
+        &[
+            "key (`wing.toml`)",
+            "value",
+            "step",
+            "`paper` Δ tip (mm)",
+            "`paper` Δ lift (g)",
+            "`paper` Δ thrust (N)",
+            "`consistent` Δ tip (mm)",
+            "`consistent` Δ lift (g)",
+            "`consistent` Δ thrust (N)",
+        ],
+        &rows,
+    );
+    why_and_base(&mut s, &wing_inputs, &notes, &base);
+    other_assumptions(&mut s, &wing_lists, &micro_inputs, unused);
+    Ok(s)
+}
+
+/// One input's row: its key, value and step, and the change of each configuration's tip,
+/// lift and thrust when it moves down and up by the step; with the steps that leave the
+/// input's domain.
+fn input_row(
+    ctx: &Context,
+    input: &RegisterInput,
+    base: &[[f64; 3]],
+) -> (Vec<String>, Vec<String>) {
+    let steps: Vec<Option<f64>> = [-1.0, 1.0]
+        .iter()
+        .map(|&sign| {
+            if input.value != 0.0 {
+                Some(input.value * (1.0 + sign * RELATIVE_STEP))
+            } else {
+                absolute_step(&input.unit).map(|d| sign * d)
             }
-            (row, failures)
         })
         .collect();
+    let results: Vec<Option<std::result::Result<Vec<[f64; 3]>, String>>> = steps
+        .iter()
+        .map(|s| {
+            s.map(|x| {
+                headline_triplets(ctx, &[format!("{}={x:e}", input.key)]).map_err(|e| why_not(&e))
+            })
+        })
+        .collect();
+    let mut row = vec![
+        format!("`{}`", input.key),
+        // A dimensionless value, or one whose unit is in its key, shows no unit.
+        match input.unit.as_str() {
+            "1" | "SI" | "" => fmt_sig(input.value),
+            unit => format!("{} {unit}", fmt_sig(input.value)),
+        },
+        if input.value == 0.0 {
+            absolute_step(&input.unit)
+                .map(|d| format!("±{} {}", fmt_sig(d), input.unit))
+                .unwrap_or_else(|| "—".into())
+        } else {
+            format!("±{:.0}%", 100.0 * RELATIVE_STEP)
+        },
+    ];
+    let failures: Vec<String> = results
+        .iter()
+        .zip(&steps)
+        .filter_map(|(r, x)| match (r, x) {
+            (Some(Err(e)), Some(x)) => Some(format!("{} = {}: {e}", input.key, fmt_sig(*x))),
+            _ => None,
+        })
+        .collect();
+    for (c, _) in CONFIGURATIONS.iter().enumerate() {
+        for k in 0..3 {
+            let deltas: Vec<Option<std::result::Result<f64, ()>>> = results
+                .iter()
+                .map(|r| {
+                    r.as_ref()
+                        .map(|r| r.as_ref().map(|t| t[c][k] - base[c][k]).map_err(|_| ()))
+                })
+                .collect();
+            row.push(delta_cell(&deltas));
+        }
+    }
+    (row, failures)
+}
+
+/// The rows with each failed step marked by a number in the step's cell, and those steps as
+/// numbered notes.
+fn numbered_failures(rows: Vec<(Vec<String>, Vec<String>)>) -> (Vec<Vec<String>>, Vec<String>) {
     let mut notes: Vec<String> = vec![];
     let rows: Vec<Vec<String>> = rows
         .into_iter()
@@ -276,25 +305,21 @@ pub fn register(ctx: &Context) -> Result<String> {
             row
         })
         .collect();
-    let mut s = markdown_table(
-        &[
-            "key (`wing.toml`)",
-            "value",
-            "step",
-            "`paper` Δ tip (mm)",
-            "`paper` Δ lift (g)",
-            "`paper` Δ thrust (N)",
-            "`consistent` Δ tip (mm)",
-            "`consistent` Δ lift (g)",
-            "`consistent` Δ thrust (N)",
-        ],
-        &rows,
-    );
+    (rows, notes)
+}
+
+/// Why each value was chosen, the numbered notes, and what Δ means with the base numbers.
+fn why_and_base(
+    s: &mut String,
+    wing_inputs: &[RegisterInput],
+    notes: &[String],
+    base: &[[f64; 3]],
+) {
     let _ = writeln!(
         s,
         "\nWhy each value was chosen (its `source` in the file):\n"
     );
-    for input in &wing_inputs {
+    for input in wing_inputs {
         let _ = writeln!(s, "- `{}`: {}", input.key, input.source);
     }
     for (i, n) in notes.iter().enumerate() {
@@ -320,13 +345,22 @@ pub fn register(ctx: &Context) -> Result<String> {
         fmt_sig(base[1][1]),
         fmt_sig(base[1][2]),
     );
+}
+
+/// The assumed lists, the microcantilever's inputs, and what is recorded but not used.
+fn other_assumptions(
+    s: &mut String,
+    wing_lists: &[AssumedList],
+    micro_inputs: &[RegisterInput],
+    unused: Vec<String>,
+) {
     if !wing_lists.is_empty() {
         let _ = writeln!(
             s,
             "\nAssumed lists (no single value to move; the three numbers above are taken at the \
              highest voltage):\n"
         );
-        for l in &wing_lists {
+        for l in wing_lists {
             let values: Vec<String> = l.values.iter().map(|v| fmt_sig(*v)).collect();
             let _ = writeln!(
                 s,
@@ -341,7 +375,7 @@ pub fn register(ctx: &Context) -> Result<String> {
     }
     if !micro_inputs.is_empty() {
         let _ = writeln!(s, "\nAssumed inputs of the microcantilever (Figs. 6–7 only; no headline number depends on them):\n");
-        for i in &micro_inputs {
+        for i in micro_inputs {
             let _ = writeln!(
                 s,
                 "- `{}` = {} {} ({})",
@@ -356,7 +390,6 @@ pub fn register(ctx: &Context) -> Result<String> {
     for u in unused {
         let _ = writeln!(s, "- {u}");
     }
-    Ok(s)
 }
 
 /// Why a step of the register cannot be evaluated, without the file's path (the register

@@ -1,5 +1,10 @@
 //! The model's checks in words, for the opening page and the survival page (the stable
-//! names stay in the data files).
+//! names stay in the data files), a failed one with its size against its limit.
+
+use piezowing_model::validity::Check;
+
+use super::format::{fmt_percent, fmt_sig};
+use super::headline::HeadlineValue;
 
 /// A check in words, for the opening page (the stable names stay in the data files).
 pub fn plain_check(name: &str) -> &'static str {
@@ -40,4 +45,44 @@ pub fn plain_checks(names: &[&str]) -> String {
         .map(|n| plain_check(n))
         .collect::<Vec<_>>()
         .join("; ")
+}
+
+/// A failed check with its size against its limit: "0.1264 against 0.1 (+26.4%)"; an angle in
+/// degrees, a relative error in percent.
+fn sized(c: &Check) -> String {
+    let over = fmt_percent(c.value / c.limit - 1.0);
+    match c.name {
+        "attached_flow" | "chord_angle" => format!(
+            "{}° against {}° ({over})",
+            fmt_sig(c.value.to_degrees()),
+            fmt_sig(c.limit.to_degrees())
+        ),
+        "exact_discretisation" | "mms_vs_integration" | "model_forms_disagree" => format!(
+            "{} against {} ({over})",
+            fmt_percent(c.value).trim_start_matches('+'),
+            fmt_percent(c.limit).trim_start_matches('+')
+        ),
+        _ => format!("{} against {} ({over})", fmt_sig(c.value), fmt_sig(c.limit)),
+    }
+}
+
+/// The failed checks of some values, each once at its worst (largest value over limit), in
+/// words with its size.
+pub fn worst_failures<'a>(values: impl Iterator<Item = &'a HeadlineValue>) -> Vec<String> {
+    let mut worst: Vec<&Check> = vec![];
+    for c in values
+        .filter_map(|v| v.validity.as_ref())
+        .flat_map(|x| x.failures())
+    {
+        match worst.iter_mut().find(|w| w.name == c.name) {
+            Some(w) if c.value / c.limit > w.value / w.limit => *w = c,
+            Some(_) => {}
+            None => worst.push(c),
+        }
+    }
+    worst.sort_by_key(|c| c.name);
+    worst
+        .iter()
+        .map(|c| format!("{}: {}", plain_check(c.name), sized(c)))
+        .collect()
 }

@@ -8,10 +8,13 @@ use piezowing_model::aero::flight::{AeroHeadline, Maximum};
 use piezowing_model::choice;
 use piezowing_model::error::Result;
 use piezowing_model::structure::exact::ExactResponse;
+use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::validity::{Check, Validity, EXACT_DISCRETISATION};
 use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
 use super::format::fmt_sig;
+use crate::beyond::{folds, jumps};
+use crate::context::Context;
 use crate::inputs::targets::{PaperTargets, Target, ToleranceKind};
 use crate::quantities::{Quantity, Tenths, Volts};
 use crate::resolve::ResolvedVariant;
@@ -204,16 +207,38 @@ pub fn aero_values(
 /// continuation and the jumps of its slow sweeps at the highest voltage; the exact wing's tip
 /// amplitude, the paper's flapping-angle reading of it and its largest chord angle; and the
 /// converged N-mode tip amplitude.
-pub fn beyond_values(ctx: &crate::context::Context, name: &str) -> Result<Vec<HeadlineValue>> {
-    use crate::beyond::{folds, jumps};
-    let make = |quantity, value: Option<f64>, validity: Validity| HeadlineValue {
+pub fn beyond_values(ctx: &Context, name: &str) -> Result<Vec<HeadlineValue>> {
+    let model = &ctx.variant(name)?.model;
+    let mut out = fold_and_jump_values(ctx, name, model)?;
+    out.extend(exact_values(ctx, name, model)?);
+    out.extend(exact_calibrated_values(ctx, name, model)?);
+    out.extend(modes_values(ctx, name, model)?);
+    Ok(out)
+}
+
+/// A number beyond the paper of configuration `name`, with its verdict.
+fn beyond_value(
+    name: &str,
+    quantity: Quantity,
+    value: Option<f64>,
+    validity: Validity,
+) -> HeadlineValue {
+    HeadlineValue {
         quantity,
         config: name.to_string(),
         value,
         kind: ValueKind::Beyond,
         validity: Some(validity),
-    };
-    let model = &ctx.variant(name)?.model;
+    }
+}
+
+/// The folds of Eq. (11) by continuation and the jumps of the slow sweeps at the highest
+/// voltage.
+fn fold_and_jump_values(
+    ctx: &Context,
+    name: &str,
+    model: &StructuralModel,
+) -> Result<Vec<HeadlineValue>> {
     // The point's checks (the drive field, the truncation's) at an orbit's amplitude at the
     // highest voltage (the folds, the jumps).
     let top_v = ctx.top_voltage();
@@ -240,23 +265,57 @@ pub fn beyond_values(ctx: &crate::context::Context, name: &str) -> Result<Vec<He
             .unwrap_or(largest)
         };
         let (upper_a, lower_a) = (fold_amplitude(upper), fold_amplitude(lower));
-        out.push(make(Quantity::UpperFoldFrequency(top), upper, at(upper_a)));
-        out.push(make(Quantity::LowerFoldFrequency(top), lower, at(lower_a)));
+        out.push(beyond_value(
+            name,
+            Quantity::UpperFoldFrequency(top),
+            upper,
+            at(upper_a),
+        ));
+        out.push(beyond_value(
+            name,
+            Quantity::LowerFoldFrequency(top),
+            lower,
+            at(lower_a),
+        ));
         let (up, down) = jumps(ctx.slow_sweep(name)?);
         // A sweep jumps off the fold it reaches: the verdict of that fold's orbit.
-        out.push(make(Quantity::JumpUpFrequency(top), up, at(upper_a)));
-        out.push(make(Quantity::JumpDownFrequency(top), down, at(lower_a)));
+        out.push(beyond_value(
+            name,
+            Quantity::JumpUpFrequency(top),
+            up,
+            at(upper_a),
+        ));
+        out.push(beyond_value(
+            name,
+            Quantity::JumpDownFrequency(top),
+            down,
+            at(lower_a),
+        ));
     }
+    Ok(out)
+}
+
+/// The exact wing's verdict at voltage `v`: its point's (the drive field, the chord angle)
+/// and its discretisation's, the convergence `c` in links where it bends most (the exact
+/// wing has no small-rotation limit; a steady state it cannot find is an error).
+fn exact_verdict(
+    model: &StructuralModel,
+    c: &crate::beyond::Convergence,
+    v: f64,
+    r: &ExactResponse,
+) -> Validity {
+    let chord_angle_rad = r.chord_angle_rad.max_abs();
+    let own = vec![EXACT_DISCRETISATION.check(c.relative_error())];
+    structural_verdict(model, v, StructuralPoint::Exact { chord_angle_rad }, own)
+}
+
+/// The exact wing at the drive: its tip amplitude and the paper's flapping-angle reading of
+/// it at each voltage with a quoted tip, and its largest chord angle at the highest.
+fn exact_values(ctx: &Context, name: &str, model: &StructuralModel) -> Result<Vec<HeadlineValue>> {
+    let top = Volts::of(ctx.top_voltage());
+    let mut out = vec![];
     let voltages = ctx.comparison_voltages();
     let exact_at_drive = ctx.exact_at_drive(name)?;
-    // The exact wing has no small-rotation limit: its verdict is its point's (the drive field,
-    // the chord angle) and its discretisation's, the convergence in links where it bends most
-    // (a steady state it cannot find is an error).
-    let exact_verdict = |c: &crate::beyond::Convergence, v: f64, r: &ExactResponse| {
-        let chord_angle_rad = r.chord_angle_rad.max_abs();
-        let own = vec![EXACT_DISCRETISATION.check(c.relative_error())];
-        structural_verdict(model, v, StructuralPoint::Exact { chord_angle_rad }, own)
-    };
     let at_drive = ctx.exact_convergence(name)?;
     let length = ctx.inputs.wing.length_m();
     for &v in &ctx.inputs.wing.drive.voltages_v {
@@ -277,17 +336,45 @@ pub fn beyond_values(ctx: &crate::context::Context, name: &str) -> Result<Vec<He
             continue;
         };
         let [tip, flap, chord] = exact_readings(r, length);
-        let exact = || exact_verdict(at_drive, v, r);
-        out.push(make(Quantity::TipAmplitudeExact(volts), tip, exact()));
-        out.push(make(Quantity::FlapAngleExact(volts), flap, exact()));
+        let exact = || exact_verdict(model, at_drive, v, r);
+        out.push(beyond_value(
+            name,
+            Quantity::TipAmplitudeExact(volts),
+            tip,
+            exact(),
+        ));
+        out.push(beyond_value(
+            name,
+            Quantity::FlapAngleExact(volts),
+            flap,
+            exact(),
+        ));
         if volts == top {
-            out.push(make(Quantity::ChordAngleExact(volts), chord, exact()));
+            out.push(beyond_value(
+                name,
+                Quantity::ChordAngleExact(volts),
+                chord,
+                exact(),
+            ));
         }
     }
+    Ok(out)
+}
+
+/// The exact wing calibrated as the paper's model is: its fitted ζ and the numbers that
+/// follow from it.
+fn exact_calibrated_values(
+    ctx: &Context,
+    name: &str,
+    model: &StructuralModel,
+) -> Result<Vec<HeadlineValue>> {
+    let length = ctx.inputs.wing.length_m();
+    let mut out = vec![];
     if let Some(c) = ctx.exact_calibrated(name)? {
         // A fit that failed is an error above; the fitted ζ carries the discretisation verdict
         // of the calibrated wing, and each number that follows from it its point's too.
-        out.push(make(
+        out.push(beyond_value(
+            name,
             Quantity::DampingExactCalibrated,
             Some(c.calibration.damping_ratio),
             Validity::new(vec![
@@ -297,31 +384,41 @@ pub fn beyond_values(ctx: &crate::context::Context, name: &str) -> Result<Vec<He
         for (v, r) in &c.at_voltages {
             let volts = Volts::of(*v);
             let [tip, flap, chord] = exact_readings(r, length);
-            let calibrated = || exact_verdict(&c.convergence, *v, r);
-            out.push(make(
+            let calibrated = || exact_verdict(model, &c.convergence, *v, r);
+            out.push(beyond_value(
+                name,
                 Quantity::TipAmplitudeExactCalibrated(volts),
                 tip,
                 calibrated(),
             ));
-            out.push(make(
+            out.push(beyond_value(
+                name,
                 Quantity::FlapAngleExactCalibrated(volts),
                 flap,
                 calibrated(),
             ));
-            out.push(make(
+            out.push(beyond_value(
+                name,
                 Quantity::ChordAngleExactCalibrated(volts),
                 chord,
                 calibrated(),
             ));
         }
     }
+    Ok(out)
+}
+
+/// The N-mode tip at N = max_modes.
+fn modes_values(ctx: &Context, name: &str, model: &StructuralModel) -> Result<Vec<HeadlineValue>> {
+    let mut out = vec![];
     // The N-mode tip at N = max_modes: the cubic truncation's checks at its amplitude and its
     // convergence in the number of modes (N = max_modes against max_modes − 1).
     for c in ctx.modal_convergence(name)? {
         if Volts::of(c.voltage_v) == Volts(90) {
             let tip_m = c.tip_m();
             let point = StructuralPoint::Modes { tip_m };
-            out.push(make(
+            out.push(beyond_value(
+                name,
                 Quantity::TipAmplitudeModes(Volts::of(c.voltage_v)),
                 Some(tip_m * 1e3),
                 structural_verdict(model, c.voltage_v, point, vec![c.check.clone()]),
@@ -351,7 +448,7 @@ fn exact_readings(r: &ExactResponse, length_m: f64) -> [Option<f64>; 3] {
 pub fn attach_aero_validity(
     values: &mut [HeadlineValue],
     tips: &[HeadlineValue],
-    ctx: &crate::context::Context,
+    ctx: &Context,
     name: &str,
 ) -> Result<()> {
     use piezowing_model::aero::flight::aero_validity;

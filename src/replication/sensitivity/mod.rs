@@ -8,6 +8,7 @@
 //! | [`indices`] | S1 (Saltelli 2010), ST (Jansen 1999), bootstrap intervals |
 //! | [`evaluate`] | one sample of the wing: its headline numbers, verdicts and branches |
 //! | [`study`] | a configuration's study assembled from its rows |
+//! | [`summary`] | one output's distribution: mean, spread, quantiles, histogram |
 //! | [`shard`] | the same study in shards, and their merge |
 //! | [`output`] | the CSVs, the JSON, the sidecar and its staleness check |
 //! | [`figure`] | the bars of the indices and the distributions |
@@ -26,6 +27,7 @@ pub mod saltelli;
 pub mod shard;
 pub mod study;
 pub mod success;
+pub mod summary;
 #[cfg(test)]
 mod tests;
 

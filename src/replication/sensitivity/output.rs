@@ -56,7 +56,7 @@ pub fn sensitivity_table(study: &Study) -> Table {
 /// The distributions as a table, one row per output.
 pub fn uncertainty_table(study: &Study) -> Table {
     let o = &study.outputs;
-    let dist = |f: fn(&super::study::Summary) -> f64| {
+    let dist = |f: fn(&super::summary::Summary) -> f64| {
         o.iter().map(|x| x.distribution.as_ref().map(f)).collect()
     };
     Table::new(&format!("uncertainty_{}", study.name()))

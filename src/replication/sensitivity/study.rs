@@ -14,6 +14,7 @@ use super::evaluate::{BranchKind, Evaluator, Outputs, Row};
 use super::indices::{blocks, reported, sobol_indices, Block, IndexRow, BOOTSTRAP_RESAMPLES};
 use super::saltelli::Design;
 use super::success::{failure_note, success_study, SuccessStudy};
+use super::summary::{summarise, Summary};
 use crate::api::forms::ModelForm;
 use crate::inputs::case::{load_case_file, validate_case, CaseFile};
 use crate::inputs::source::SourceText;
@@ -245,21 +246,6 @@ pub struct OutputStudy {
     pub elasticities: Vec<Option<f64>>,
 }
 
-/// Mean, standard deviation, quantiles and histogram of one output over the A and B samples.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Summary {
-    pub samples: usize,
-    pub mean: f64,
-    pub std: f64,
-    pub q05: f64,
-    pub q50: f64,
-    pub q95: f64,
-    pub min: f64,
-    pub max: f64,
-    /// Counts in 24 equal bins over [min, max].
-    pub histogram: Vec<u32>,
-}
-
 /// Samples per branch.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize)]
 pub struct BranchCounts {
@@ -346,121 +332,17 @@ pub fn assemble(p: &Prepared, rows: &[Row]) -> Result<Study> {
         })
         .collect();
     let n_out = p.evaluator.outputs.keys.len();
-    let voltages = p.evaluator.outputs.voltages_v.len();
     let mut outputs = vec![];
     let mut notes = vec![];
     for k in 0..n_out {
-        let key = p.evaluator.outputs.keys[k];
-        let voltage = voltage_of(k, voltages);
-        let ab: Vec<&Row> = rows
-            .iter()
-            .filter(|r| r.index % (d + 2) == 0 || r.index % (d + 2) == d + 1)
-            .filter(|r| r.values[k].is_some())
-            .collect();
-        let values: Vec<f64> = ab.iter().filter_map(|r| r.values[k]).collect();
-        let fraction = |f: &dyn Fn(&Row) -> bool| {
-            if ab.is_empty() {
-                0.0
-            } else {
-                ab.iter().filter(|r| f(r)).count() as f64 / ab.len() as f64
-            }
-        };
-        let branch = |r: &Row| voltage.and_then(|v| r.branches.get(v).copied());
-        let mut counts = BranchCounts::default();
-        for r in &ab {
-            match branch(r) {
-                Some(BranchKind::Upper) => counts.upper += 1,
-                Some(BranchKind::Lower) => counts.lower += 1,
-                Some(BranchKind::Single) | None => counts.single += 1,
-            }
-        }
-        let full: Vec<Block> = rows
-            .chunks_exact(d + 2)
-            .filter_map(|c| {
-                let y: Option<Vec<f64>> = c.iter().map(|r| r.values[k]).collect();
-                y.map(|y| blocks(&y, d).remove(0))
-            })
-            .collect();
-        let summary = summarise(&values);
-        let varies = summary
-            .as_ref()
-            .is_some_and(|s| s.std > NO_SPREAD * s.mean.abs().max(f64::MIN_POSITIVE));
-        let base_points = rows.len() / (d + 2);
-        let n = p.design.base_samples;
-        let indices = if varies && n < MIN_BASE_POINTS {
-            notes.push(format!(
-                "{}: the study has {n} base samples, fewer than the {MIN_BASE_POINTS} indices need: no indices (give --base-samples {MIN_BASE_POINTS} or more)",
-                key.key()
-            ));
-            None
-        } else if varies && full.len() < base_points {
-            notes.push(format!(
-                "{}: {} of {base_points} base points have a row without an answer: the rest are a sample conditioned on success, on which the inputs are not independent, so indices computed on it are not Sobol indices; none reported (the success indicator's indices say which inputs decide whether there is an answer)",
-                key.key(),
-                base_points - full.len()
-            ));
-            None
-        } else if varies {
-            sobol_indices(
-                &full,
-                p.settings.resamples,
-                u64::from(p.settings.seed) << 8 | k as u64,
-            )
-        } else {
-            notes.push(format!(
-                "{}: no spread (std below {NO_SPREAD} of the mean): no indices",
-                key.key()
-            ));
-            None
-        };
-        let indices = indices.map(|ix| {
-            ix.iter()
-                .zip(&p.inputs)
-                .map(|(x, input)| {
-                    let (s1, st) = (reported(x.s1, x.s1_conf), reported(x.st, x.st_conf));
-                    for (name, r) in [("S1", s1), ("ST", st)] {
-                        if r.clamped {
-                            notes.push(format!(
-                                "{} / {}: {name} estimated negative with an interval covering zero: reported as 0",
-                                key.key(),
-                                input.name
-                            ));
-                        }
-                    }
-                    IndexRow {
-                        input: input.name.clone(),
-                        s1,
-                        st,
-                    }
-                })
-                .collect()
-        });
-        let y0 = nominal.values[k];
-        let elasticities = shifted
-            .iter()
-            .enumerate()
-            .map(|(j, (up, down))| match (y0, up.values[k], down.values[k]) {
-                (Some(y0), Some(a), Some(b)) if y0 != 0.0 && nominal_inputs[j] != 0.0 => {
-                    Some((a - b) / (2.0 * h * y0))
-                }
-                _ => None,
-            })
-            .collect();
-        outputs.push(OutputStudy {
-            output: key.key(),
-            unit: key.unit().to_string(),
-            nominal: y0,
-            paper: p.evaluator.targets.get(key).map(|t| t.value),
-            distribution: summary,
-            invalid_fraction: fraction(&|r| !r.valid[k]),
-            jump_fraction: fraction(&|r| {
-                matches!(branch(r), Some(BranchKind::Upper | BranchKind::Lower))
-            }),
-            branches: counts,
-            base_points_used: full.len(),
-            indices,
-            elasticities,
-        });
+        outputs.push(output_study(
+            p,
+            rows,
+            k,
+            (&nominal_inputs, &nominal),
+            &shifted,
+            &mut notes,
+        ));
     }
     let failed: Vec<&Row> = rows.iter().filter(|r| r.error.is_some()).collect();
     if !failed.is_empty() {
@@ -499,6 +381,140 @@ pub fn assemble(p: &Prepared, rows: &[Row]) -> Result<Study> {
     })
 }
 
+/// The study of output `k` over `rows`: its distribution, the shares of invalid rows and of
+/// rows on a jump's branches, its Sobol indices (where it varies and every base point has an
+/// answer), and its elasticities, central differences in ln x at the nominal point (its
+/// inputs and row) from the `shifted` rows. What it cannot report goes to `notes`.
+fn output_study(
+    p: &Prepared,
+    rows: &[Row],
+    k: usize,
+    (nominal_inputs, nominal): (&[f64], &Row),
+    shifted: &[(Row, Row)],
+    notes: &mut Vec<String>,
+) -> OutputStudy {
+    let d = p.design.dimensions;
+    let h = ELASTICITY_STEP;
+    let voltages = p.evaluator.outputs.voltages_v.len();
+    let key = p.evaluator.outputs.keys[k];
+    let voltage = voltage_of(k, voltages);
+    let ab: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.index % (d + 2) == 0 || r.index % (d + 2) == d + 1)
+        .filter(|r| r.values[k].is_some())
+        .collect();
+    let values: Vec<f64> = ab.iter().filter_map(|r| r.values[k]).collect();
+    let fraction = |f: &dyn Fn(&Row) -> bool| {
+        if ab.is_empty() {
+            0.0
+        } else {
+            ab.iter().filter(|r| f(r)).count() as f64 / ab.len() as f64
+        }
+    };
+    let branch = |r: &Row| voltage.and_then(|v| r.branches.get(v).copied());
+    let counts = branch_counts(&ab, branch);
+    let full: Vec<Block> = rows
+        .chunks_exact(d + 2)
+        .filter_map(|c| {
+            let y: Option<Vec<f64>> = c.iter().map(|r| r.values[k]).collect();
+            y.map(|y| blocks(&y, d).remove(0))
+        })
+        .collect();
+    let summary = summarise(&values);
+    let varies = summary
+        .as_ref()
+        .is_some_and(|s| s.std > NO_SPREAD * s.mean.abs().max(f64::MIN_POSITIVE));
+    let base_points = rows.len() / (d + 2);
+    let n = p.design.base_samples;
+    let indices = if varies && n < MIN_BASE_POINTS {
+        notes.push(format!(
+            "{}: the study has {n} base samples, fewer than the {MIN_BASE_POINTS} indices need: no indices (give --base-samples {MIN_BASE_POINTS} or more)",
+            key.key()
+        ));
+        None
+    } else if varies && full.len() < base_points {
+        notes.push(format!(
+            "{}: {} of {base_points} base points have a row without an answer: the rest are a sample conditioned on success, on which the inputs are not independent, so indices computed on it are not Sobol indices; none reported (the success indicator's indices say which inputs decide whether there is an answer)",
+            key.key(),
+            base_points - full.len()
+        ));
+        None
+    } else if varies {
+        sobol_indices(
+            &full,
+            p.settings.resamples,
+            u64::from(p.settings.seed) << 8 | k as u64,
+        )
+    } else {
+        notes.push(format!(
+            "{}: no spread (std below {NO_SPREAD} of the mean): no indices",
+            key.key()
+        ));
+        None
+    };
+    let indices = indices.map(|ix| {
+        ix.iter()
+            .zip(&p.inputs)
+            .map(|(x, input)| {
+                let (s1, st) = (reported(x.s1, x.s1_conf), reported(x.st, x.st_conf));
+                for (name, r) in [("S1", s1), ("ST", st)] {
+                    if r.clamped {
+                        notes.push(format!(
+                            "{} / {}: {name} estimated negative with an interval covering zero: reported as 0",
+                            key.key(),
+                            input.name
+                        ));
+                    }
+                }
+                IndexRow {
+                    input: input.name.clone(),
+                    s1,
+                    st,
+                }
+            })
+            .collect()
+    });
+    let y0 = nominal.values[k];
+    let elasticities = shifted
+        .iter()
+        .enumerate()
+        .map(|(j, (up, down))| match (y0, up.values[k], down.values[k]) {
+            (Some(y0), Some(a), Some(b)) if y0 != 0.0 && nominal_inputs[j] != 0.0 => {
+                Some((a - b) / (2.0 * h * y0))
+            }
+            _ => None,
+        })
+        .collect();
+    OutputStudy {
+        output: key.key(),
+        unit: key.unit().to_string(),
+        nominal: y0,
+        paper: p.evaluator.targets.get(key).map(|t| t.value),
+        distribution: summary,
+        invalid_fraction: fraction(&|r| !r.valid[k]),
+        jump_fraction: fraction(&|r| {
+            matches!(branch(r), Some(BranchKind::Upper | BranchKind::Lower))
+        }),
+        branches: counts,
+        base_points_used: full.len(),
+        indices,
+        elasticities,
+    }
+}
+
+/// How many of the rows `ab` lie on each branch at the output's voltage (`branch` of a row).
+fn branch_counts(ab: &[&Row], branch: impl Fn(&Row) -> Option<BranchKind>) -> BranchCounts {
+    let mut counts = BranchCounts::default();
+    for r in ab {
+        match branch(r) {
+            Some(BranchKind::Upper) => counts.upper += 1,
+            Some(BranchKind::Lower) => counts.lower += 1,
+            Some(BranchKind::Single) | None => counts.single += 1,
+        }
+    }
+    counts
+}
+
 /// The voltage (index into the study's voltages) output k is computed at: f1 none, then tip
 /// and flapping angle per voltage, lift per voltage, thrust and payload at the highest.
 fn voltage_of(k: usize, voltages: usize) -> Option<usize> {
@@ -508,55 +524,6 @@ fn voltage_of(k: usize, voltages: usize) -> Option<usize> {
         k if k <= 3 * voltages => Some(k - 1 - 2 * voltages),
         _ => Some(voltages - 1),
     }
-}
-
-/// Mean, std (ddof 1), the 5/50/95% quantiles (linear interpolation between order statistics,
-/// NumPy's default), range and histogram.
-fn summarise(values: &[f64]) -> Option<Summary> {
-    if values.is_empty() {
-        return None;
-    }
-    let n = values.len();
-    let mut s = values.to_vec();
-    s.sort_by(f64::total_cmp);
-    let mean = s.iter().sum::<f64>() / n as f64;
-    let std = if n > 1 {
-        (s.iter().map(|x| (x - mean).powi(2)).sum::<f64>() / (n - 1) as f64).sqrt()
-    } else {
-        0.0
-    };
-    let q = |p: f64| {
-        let x = p * (n - 1) as f64;
-        let i = x.floor() as usize;
-        let f = x - i as f64;
-        if i + 1 < n {
-            s[i] + f * (s[i + 1] - s[i])
-        } else {
-            s[n - 1]
-        }
-    };
-    let (min, max) = (s[0], s[n - 1]);
-    let bins = 24;
-    let mut histogram = vec![0u32; bins];
-    for &x in &s {
-        let b = if max > min {
-            (((x - min) / (max - min)) * bins as f64).floor() as usize
-        } else {
-            0
-        };
-        histogram[b.min(bins - 1)] += 1;
-    }
-    Some(Summary {
-        samples: n,
-        mean,
-        std,
-        q05: q(0.05),
-        q50: q(0.5),
-        q95: q(0.95),
-        min,
-        max,
-        histogram,
-    })
 }
 
 /// The whole study of `variant`: every row on every core, then [`assemble`]; `progress` gets

@@ -120,19 +120,7 @@ where
     };
     let (w, h) = body.dim_in_pixel();
     let label_font: TextStyle = ("sans-serif", 15).into_font().into();
-    let y_area = if chart.y_categories.is_empty() {
-        Y_LABEL_AREA
-    } else {
-        let widest = chart
-            .y_categories
-            .iter()
-            .map(|c| body.estimate_text_size(c, &label_font).map(|s| s.0))
-            .collect::<std::result::Result<Vec<_>, _>>()?
-            .into_iter()
-            .max()
-            .unwrap_or(0);
-        widest + 24
-    };
+    let y_area = y_label_area(&body, chart, &label_font)?;
     let px = (
         w.saturating_sub(2 * MARGIN + y_area).max(1),
         h.saturating_sub(2 * MARGIN + X_LABEL_AREA).max(1),
@@ -158,6 +146,61 @@ where
         .x_label_area_size(X_LABEL_AREA)
         .y_label_area_size(y_area)
         .build_cartesian_2d(x0..x1, y0..y1)?;
+    draw_mesh(&mut ctx, chart, range)?;
+    if !chart.y_categories.is_empty() {
+        draw_category_rows(&mut ctx, chart, (x0, x1), &label_font)?;
+    }
+    draw_elements(&mut ctx, chart, range, false)?;
+    if band > 0 {
+        // The legend in its band: the same entries, drawn on an empty chart aligned with
+        // the plot's left edge.
+        let mut key = ChartBuilder::on(&legend_area)
+            .margin_left(MARGIN)
+            .margin_right(MARGIN)
+            .y_label_area_size(y_area)
+            .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
+        draw_elements(&mut key, chart, ((0.0, 1.0), (0.0, 1.0)), true)?;
+        draw_legend(&mut key, Corner::UpperLeft)?;
+    } else if size.0 > 0 {
+        draw_legend(&mut ctx, corner)?;
+    }
+    Ok(())
+}
+
+/// The width of the y labels' area: the fixed one, or the widest category name's.
+fn y_label_area<DB: DrawingBackend>(
+    body: &DrawingArea<DB, Shift>,
+    chart: &Chart,
+    label_font: &TextStyle,
+) -> std::result::Result<u32, Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    Ok(if chart.y_categories.is_empty() {
+        Y_LABEL_AREA
+    } else {
+        let widest = chart
+            .y_categories
+            .iter()
+            .map(|c| body.estimate_text_size(c, label_font).map(|s| s.0))
+            .collect::<std::result::Result<Vec<_>, _>>()?
+            .into_iter()
+            .max()
+            .unwrap_or(0);
+        widest + 24
+    })
+}
+
+/// The axes, their labels and the light grid over `range`; a categorical y axis has no
+/// ticks of its own (its rows are drawn by `draw_category_rows`).
+fn draw_mesh<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Plot<'a, DB>,
+    chart: &Chart,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
     let x_step = tick_step(x0, x1, TICKS);
     let y_step = tick_step(y0, y1, TICKS);
     let x_fmt = move |v: &f64| tick_label(*v, x_step);
@@ -183,34 +226,31 @@ where
         }
         mesh.draw()?;
     }
-    if categorical {
-        let n = chart.y_categories.len();
-        for (i, name) in chart.y_categories.iter().enumerate() {
-            // The first category at the top (`with_category_rows`).
-            let y = (n - 1 - i) as f64;
-            ctx.draw_series(std::iter::once(PathElement::new(
-                vec![(x0, y), (x1, y)],
-                ShapeStyle::from(&RGBColor(225, 225, 225)).stroke_width(1),
-            )))?;
-            let style = label_font.clone().pos(Pos::new(HPos::Right, VPos::Center));
-            ctx.draw_series(std::iter::once(
-                EmptyElement::at((x0, y)) + Text::new(name.clone(), (-8, 0), style),
-            ))?;
-        }
-    }
-    draw_elements(&mut ctx, chart, range, false)?;
-    if band > 0 {
-        // The legend in its band: the same entries, drawn on an empty chart aligned with
-        // the plot's left edge.
-        let mut key = ChartBuilder::on(&legend_area)
-            .margin_left(MARGIN)
-            .margin_right(MARGIN)
-            .y_label_area_size(y_area)
-            .build_cartesian_2d(0.0..1.0, 0.0..1.0)?;
-        draw_elements(&mut key, chart, ((0.0, 1.0), (0.0, 1.0)), true)?;
-        draw_legend(&mut key, Corner::UpperLeft)?;
-    } else if size.0 > 0 {
-        draw_legend(&mut ctx, corner)?;
+    Ok(())
+}
+
+/// A categorical y axis: a light line and the name of each category, the first at the top.
+fn draw_category_rows<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Plot<'a, DB>,
+    chart: &Chart,
+    (x0, x1): (f64, f64),
+    label_font: &TextStyle,
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let n = chart.y_categories.len();
+    for (i, name) in chart.y_categories.iter().enumerate() {
+        // The first category at the top (`with_category_rows`).
+        let y = (n - 1 - i) as f64;
+        ctx.draw_series(std::iter::once(PathElement::new(
+            vec![(x0, y), (x1, y)],
+            ShapeStyle::from(&RGBColor(225, 225, 225)).stroke_width(1),
+        )))?;
+        let style = label_font.clone().pos(Pos::new(HPos::Right, VPos::Center));
+        ctx.draw_series(std::iter::once(
+            EmptyElement::at((x0, y)) + Text::new(name.clone(), (-8, 0), style),
+        ))?;
     }
     Ok(())
 }
@@ -245,14 +285,28 @@ where
 fn draw_elements<'a, DB: DrawingBackend + 'a>(
     ctx: &mut Plot<'a, DB>,
     chart: &Chart,
-    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    ranges: ((f64, f64), (f64, f64)),
     legend_only: bool,
 ) -> std::result::Result<(), Box<dyn std::error::Error>>
 where
     DB::ErrorType: 'static,
 {
-    // In the legend's band every element is drawn with no points: its entry alone.
-    let line = |a: (f64, f64), b: (f64, f64)| if legend_only { vec![] } else { vec![a, b] };
+    draw_regions(ctx, chart, legend_only)?;
+    for s in &chart.series {
+        draw_one_series(ctx, s, legend_only)?;
+    }
+    draw_references(ctx, chart, ranges, legend_only)
+}
+
+/// The chart's shaded regions, one legend entry per colour.
+fn draw_regions<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Plot<'a, DB>,
+    chart: &Chart,
+    legend_only: bool,
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
     let mut labelled_regions = std::collections::BTreeSet::new();
     for r in &chart.regions {
         let c = REGION_PALETTE[r.colour % REGION_PALETTE.len()];
@@ -268,60 +322,84 @@ where
             });
         }
     }
-    for s in &chart.series {
-        let c = colour(s.colour);
-        let style = ShapeStyle::from(&c).stroke_width(2);
-        let pts: Vec<(f64, f64)> = s
-            .points
-            .iter()
-            .copied()
-            .filter(|(x, y)| !legend_only && x.is_finite() && y.is_finite())
-            .collect();
-        let marker = s.marker;
-        let filled = ShapeStyle::from(&c).filled();
-        let anno = match s.style {
-            LineStyle::Solid => ctx.draw_series(LineSeries::new(pts, style))?,
-            LineStyle::Dashed => ctx.draw_series(DashedLineSeries::new(pts, 8, 5, style))?,
-            LineStyle::Dotted => ctx.draw_series(DashedLineSeries::new(pts, 2, 3, style))?,
-            LineStyle::Squares => ctx.draw_series(pts.into_iter().map(move |p| {
-                EmptyElement::at(p)
-                    + PathElement::new(closed(marker_points(Marker::Square, 3)), style)
-            }))?,
-            LineStyle::Points => ctx.draw_series(pts.into_iter().map(move |p| {
+    Ok(())
+}
+
+/// One series in its line style or markers, with its legend swatch where it is labelled.
+fn draw_one_series<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Plot<'a, DB>,
+    s: &Series,
+    legend_only: bool,
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let c = colour(s.colour);
+    let style = ShapeStyle::from(&c).stroke_width(2);
+    let pts: Vec<(f64, f64)> = s
+        .points
+        .iter()
+        .copied()
+        .filter(|(x, y)| !legend_only && x.is_finite() && y.is_finite())
+        .collect();
+    let marker = s.marker;
+    let filled = ShapeStyle::from(&c).filled();
+    let anno = match s.style {
+        LineStyle::Solid => ctx.draw_series(LineSeries::new(pts, style))?,
+        LineStyle::Dashed => ctx.draw_series(DashedLineSeries::new(pts, 8, 5, style))?,
+        LineStyle::Dotted => ctx.draw_series(DashedLineSeries::new(pts, 2, 3, style))?,
+        LineStyle::Squares => ctx.draw_series(pts.into_iter().map(move |p| {
+            EmptyElement::at(p) + PathElement::new(closed(marker_points(Marker::Square, 3)), style)
+        }))?,
+        LineStyle::Points => ctx
+            .draw_series(pts.into_iter().map(move |p| {
                 EmptyElement::at(p) + Polygon::new(marker_points(marker, 5), filled)
             }))?,
-        };
-        if !s.label.is_empty() {
-            let anno = anno.label(s.label.as_str());
-            match s.style {
-                LineStyle::Points => {
-                    anno.legend(move |(x, y)| {
-                        EmptyElement::at((x + 12, y))
-                            + Polygon::new(marker_points(marker, 5), filled)
-                    });
-                }
-                LineStyle::Dashed => {
-                    anno.legend(move |(x, y)| {
-                        DashedPathElement::new(vec![(x, y), (x + 24, y)], 8, 5, style)
-                    });
-                }
-                LineStyle::Dotted => {
-                    anno.legend(move |(x, y)| {
-                        DashedPathElement::new(vec![(x, y), (x + 24, y)], 2, 3, style)
-                    });
-                }
-                LineStyle::Squares => {
-                    anno.legend(move |(x, y)| {
-                        EmptyElement::at((x + 12, y))
-                            + PathElement::new(closed(marker_points(Marker::Square, 3)), style)
-                    });
-                }
-                LineStyle::Solid => {
-                    anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
-                }
+    };
+    if !s.label.is_empty() {
+        let anno = anno.label(s.label.as_str());
+        match s.style {
+            LineStyle::Points => {
+                anno.legend(move |(x, y)| {
+                    EmptyElement::at((x + 12, y)) + Polygon::new(marker_points(marker, 5), filled)
+                });
+            }
+            LineStyle::Dashed => {
+                anno.legend(move |(x, y)| {
+                    DashedPathElement::new(vec![(x, y), (x + 24, y)], 8, 5, style)
+                });
+            }
+            LineStyle::Dotted => {
+                anno.legend(move |(x, y)| {
+                    DashedPathElement::new(vec![(x, y), (x + 24, y)], 2, 3, style)
+                });
+            }
+            LineStyle::Squares => {
+                anno.legend(move |(x, y)| {
+                    EmptyElement::at((x + 12, y))
+                        + PathElement::new(closed(marker_points(Marker::Square, 3)), style)
+                });
+            }
+            LineStyle::Solid => {
+                anno.legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 24, y)], style));
             }
         }
     }
+    Ok(())
+}
+
+/// The reference lines and points across the ranges ((x0, x1), (y0, y1)); in the legend's
+/// band every element is drawn with no points: its entry alone.
+fn draw_references<'a, DB: DrawingBackend + 'a>(
+    ctx: &mut Plot<'a, DB>,
+    chart: &Chart,
+    ((x0, x1), (y0, y1)): ((f64, f64), (f64, f64)),
+    legend_only: bool,
+) -> std::result::Result<(), Box<dyn std::error::Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let line = |a: (f64, f64), b: (f64, f64)| if legend_only { vec![] } else { vec![a, b] };
     // An unlabelled reference belongs to the labelled one before it and is drawn in its style.
     let mut k = 0;
     for (i, r) in chart.references.iter().enumerate() {
