@@ -4,11 +4,11 @@
 
 mod common;
 
-use piezowing_replication::api::forms::ModelForm;
 use piezowing_replication::api::structure::{structure, StructureRequest};
 use piezowing_replication::api::{Configuration, Inputs};
+use piezowing_replication::headline::beyond_values;
+use piezowing_replication::model_forms::ModelForm;
 use piezowing_replication::quantities::{Quantity, Volts};
-use piezowing_replication::report::headline::beyond_values;
 
 fn answer(variant: &str, form: ModelForm) -> Vec<(f64, f64, bool)> {
     let request = StructureRequest {

@@ -141,7 +141,7 @@ fn digest_snapshot() {
 /// Every headline value (as computed), and the option searches' winners are the file's
 /// `paper` configurations.
 /// One line per value: key, configuration, value, unit, kind and verdict.
-fn values_digest(values: &[piezowing_replication::report::headline::HeadlineValue]) -> String {
+fn values_digest(values: &[piezowing_replication::headline::HeadlineValue]) -> String {
     let mut s = String::new();
     for v in values {
         // The verdict is pinned with the number: a change of a limit or a check shows here.
@@ -170,9 +170,7 @@ fn beyond_snapshot() {
     let ctx = common::context();
     let values: Vec<_> = ["paper", "consistent"]
         .iter()
-        .flat_map(|name| {
-            piezowing_replication::report::headline::beyond_values(&ctx, name).unwrap()
-        })
+        .flat_map(|name| piezowing_replication::headline::beyond_values(&ctx, name).unwrap())
         .collect();
     assert!(values.len() > 20, "{}", values.len());
     settings().bind(|| insta::assert_snapshot!("beyond", values_digest(&values)));

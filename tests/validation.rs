@@ -15,8 +15,8 @@ mod common;
 use std::sync::OnceLock;
 
 use piezowing_replication::context::Context;
+use piezowing_replication::headline::ValueKind;
 use piezowing_replication::quantities::Quantity;
-use piezowing_replication::report::headline::ValueKind;
 use piezowing_replication::report::{compute, Report};
 
 /// The report, computed once for all tests of this file.

@@ -12,10 +12,10 @@ use piezowing_model::structure::modes::{
 use piezowing_model::structure::options::{MomentArm, PiezoQuadratic, Stiffness};
 use piezowing_model::structure::section::section_model;
 use piezowing_model::validity::{MMS_DETUNING_LIMIT, MMS_NONLINEAR_SHIFT_LIMIT};
-use piezowing_replication::resolve::resolve_variant;
-use piezowing_replication::verification::{
+use piezowing_replication::report::verification::{
     uniform_alphas, unit_beam, LITERATURE_ALPHA1, LITERATURE_ALPHA2,
 };
+use piezowing_replication::resolve::resolve_variant;
 
 /// Uniform cantilever, first mode, mass-normalised (∫φ² = 1, l = EI = m = 1): the cubic
 /// curvature coefficient α1 = 2∫φ'²φ''² ≈ 40.44 and the inertia coefficient

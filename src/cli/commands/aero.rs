@@ -3,8 +3,8 @@
 //! structure and of the aerodynamics.
 
 use piezowing_replication::api::aero::{aero, AeroAnswer, AeroRequest, Kinematics};
-use piezowing_replication::api::forms::ModelForm;
 use piezowing_replication::model::error::Result;
+use piezowing_replication::model_forms::ModelForm;
 
 use super::{answer, configuration, inputs, validity_lines};
 use crate::{AmplitudeArgs, ConfigArgs, InputArgs};

@@ -3,11 +3,11 @@
 
 use std::path::PathBuf;
 
-use piezowing_replication::api::forms::ModelForm;
 use piezowing_replication::api::sensitivity::{
     enforce_study, study, SensitivityAnswer, SensitivityQuestion, StudyRun,
 };
 use piezowing_replication::model::error::Result;
+use piezowing_replication::model_forms::ModelForm;
 use piezowing_replication::sensitivity::study::MIN_BASE_POINTS;
 use piezowing_replication::sensitivity::StudySettings;
 

@@ -10,10 +10,10 @@ use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::steady::steady_result;
 use piezowing_model::verdict::amplitude_checks;
 
-use crate::api::forms::{form_answer, ModelForm};
 use crate::api::{enforce, load, Configuration, Damping, Inputs, Provenance};
 use crate::context::wing_aerodynamics;
 use crate::inputs::flags;
+use crate::model_forms::{form_answer, ModelForm};
 
 /// How the wing moves.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -19,7 +19,6 @@
 pub mod aero;
 pub mod design;
 pub mod document;
-pub mod forms;
 pub mod keys;
 pub mod map;
 pub mod response;

@@ -8,11 +8,11 @@ use piezowing_model::structure::frequency_point::{frequency_point, FrequencyPoin
 use piezowing_model::structure::options::StructuralOptions;
 use piezowing_model::verdict::form_disagreement;
 
-use crate::api::forms::{form_response, FormResponse, ModelForm};
 use crate::api::{enforce, load, Configuration, Inputs, Provenance};
 use crate::inputs::figures::MAX_FREQUENCY_POINTS;
 use crate::inputs::flags;
 use crate::inputs::quantity::Checker;
+use crate::model_forms::{form_response, FormResponse, ModelForm};
 use crate::resolve::DampingOrigin;
 
 /// The question: the inputs, the configuration and the frequency grid (Hz).

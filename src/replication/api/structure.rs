@@ -12,8 +12,8 @@ use piezowing_model::structure::options::StructuralOptions;
 use piezowing_model::structure::steady::{steady_result, SteadyResult};
 use piezowing_model::verdict::form_disagreement;
 
-use crate::api::forms::{form_answer, FormAnswer, ModelForm};
 use crate::api::{enforce, load, Configuration, Inputs, Provenance, Settled};
+use crate::model_forms::{form_answer, FormAnswer, ModelForm};
 use crate::resolve::DampingOrigin;
 
 /// The question: the inputs and the configuration. The voltages are the file's, or the one a

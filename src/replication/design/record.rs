@@ -14,12 +14,12 @@ use piezowing_model::validity::{Check, Validity, ALL_CHECKS};
 use super::bounds::DesignBounds;
 use super::rows::{design_rows, static_name};
 use super::DesignOutcome;
+use crate::headline::{HeadlineValue, ValueKind};
 use crate::inputs::case::CaseFile;
 use crate::inputs::targets::PaperTargets;
 use crate::io::atomic::write_atomic;
 use crate::io::digest::{fnv1a64, SOURCE_DIGEST};
 use crate::quantities::Quantity;
-use crate::report::headline::{HeadlineValue, ValueKind};
 
 /// The record's file name, beside the parameter folder (`data/`).
 pub const RECORD_FILE: &str = "design_consistent.toml";

@@ -7,8 +7,8 @@ use piezowing_model::validity::{Check, Validity, ALL_CHECKS};
 use super::candidate::{BOUND_NAMES, CONSTRAINTS};
 use super::result::DesignResult;
 use super::DesignOutcome;
+use crate::headline::{HeadlineValue, ValueKind};
 use crate::quantities::{DesignQuantity as D, Quantity, Tenths};
-use crate::report::headline::{HeadlineValue, ValueKind};
 
 /// Names of the design's own checks (beside the constraints and the model's checks).
 const DESIGN_CHECKS: [&str; 2] = ["within_bounds", "exact_wing_confirms"];

@@ -8,11 +8,11 @@ use serde::{Deserialize, Serialize};
 
 use piezowing_model::error::{Error, Result};
 
+use crate::distributions::Distribution;
 use crate::inputs::case::{ActuationFile, CaseFile, DampingFile, VariantFile};
 use crate::inputs::overrides::{parse_table, EXCERPT_CHARS};
 use crate::inputs::quantity::{envelope, show, Checker, Quantity, Rule};
 use crate::inputs::source::{excerpt, SourceText};
-use crate::sensitivity::distributions::Distribution;
 
 /// One uncertain input as written.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]

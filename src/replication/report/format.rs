@@ -1,5 +1,8 @@
 //! How numbers are printed in the book's fragments: once, here.
 
+use crate::headline::{HeadlineValue, ValueKind};
+use crate::quantities::Quantity;
+
 /// Significant digits of every reported number.
 pub const DIGITS: usize = 4;
 
@@ -69,6 +72,18 @@ pub fn markdown_table(header: &[&str], rows: &[Vec<String>]) -> String {
         ));
     }
     s
+}
+
+/// A headline value as the book shows it.
+pub fn shown(v: &HeadlineValue) -> String {
+    match (v.value, v.kind) {
+        (None, _) if matches!(v.quantity, Quantity::Payload(..)) => {
+            "not reported (the thrust is negative)".into()
+        }
+        (None, _) => "none in range".into(),
+        (Some(x), ValueKind::SweepEnd) => format!("{} (sweep end)", fmt_sig(x)),
+        (Some(x), _) => fmt_sig(x),
+    }
 }
 
 #[cfg(test)]

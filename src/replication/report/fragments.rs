@@ -9,11 +9,12 @@ use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 use piezowing_model::structure::options::AmplitudeSource;
 
+use super::format::shown;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
-use super::headline::{shown, HeadlineValue, ValueKind};
 use super::search_fragments::{ablation_markdown, aero_search_markdown, structure_search_markdown};
 use super::Report;
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::{HeadlineValue, ValueKind};
 use crate::inputs::targets::{PaperTargets, ToleranceKind};
 use crate::product::Product;
 use crate::quantities::Quantity;
@@ -45,7 +46,7 @@ pub fn all(report: &Report, ctx: &Context, mismatches: &[String]) -> Result<Vec<
         fragment("microcantilever", microcantilever(ctx)?),
         fragment(
             "verification",
-            crate::verification::verification_markdown(ctx)?,
+            super::verification::verification_markdown(ctx)?,
         ),
     ])
 }

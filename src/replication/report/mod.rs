@@ -17,6 +17,7 @@ pub mod survival;
 mod uvlm_fragments;
 pub mod validity;
 pub mod verdict;
+pub mod verification;
 pub mod wing_count;
 
 use rayon::prelude::*;
@@ -27,12 +28,12 @@ use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::{aero_values, structural_values, HeadlineValue};
 use crate::inputs::case::DampingSpec;
 use crate::io::table::Table;
 use crate::product::Product;
 use crate::search::aero::{self as aero_search, AeroTrial};
 use crate::search::structure::{self as structure_search, StructuralTrial};
-use headline::{aero_values, structural_values, HeadlineValue};
 
 /// One row of the ablation: one aerodynamic option changed from the `paper` configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,9 +73,9 @@ pub fn configuration_values(ctx: &Context, name: &str) -> Result<Vec<HeadlineVal
         aero.operating.flight_speed_m_s,
         aero.operating.theta_a_check_rad,
     );
-    headline::attach_aero_validity(&mut aero_out, &out, ctx, name)?;
+    crate::headline::attach_aero_validity(&mut aero_out, &out, ctx, name)?;
     out.extend(aero_out);
-    headline::mark_selected(&mut out, &ctx.inputs.targets);
+    crate::headline::mark_selected(&mut out, &ctx.inputs.targets);
     Ok(out)
 }
 
@@ -221,7 +222,7 @@ pub fn build_beyond(ctx: &Context) -> Result<Vec<Product>> {
                 .par_iter()
                 .map(|name| {
                     timed(&format!("report: beyond values {name}"), || {
-                        headline::beyond_values(ctx, name)
+                        crate::headline::beyond_values(ctx, name)
                     })
                 })
                 .collect::<Result<Vec<_>>>()

@@ -3,8 +3,8 @@
 
 use std::fmt::Write as _;
 
+use super::format::shown;
 use super::format::{fmt_percent, fmt_sig, markdown_table};
-use super::headline::shown;
 use super::AblationRow;
 use crate::quantities::Quantity;
 use crate::search::aero::{self as aero_search, AeroTrial};

@@ -13,8 +13,8 @@ use piezowing_model::validity::Validity;
 
 use super::check_words::plain_checks;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
-use super::headline::HeadlineValue;
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::HeadlineValue;
 use crate::inputs::targets::PaperTargets;
 use crate::quantities::{Quantity, Tenths, Volts};
 use crate::resolve::ResolvedVariant;

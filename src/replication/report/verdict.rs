@@ -14,11 +14,12 @@ use piezowing_model::aero::options::AeroOptions;
 use piezowing_model::structure::options::StructuralOptions;
 
 use super::check_words::worst_failures;
+use super::format::shown;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
 use super::fragments::{counts, tolerance_groups};
-use super::headline::{shown, HeadlineValue, ValueKind};
 use super::survival::{baseline, still_share, Baseline};
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::{HeadlineValue, ValueKind};
 use crate::inputs::aero::AeroInputs;
 use crate::inputs::case::Case;
 use crate::inputs::targets::{PaperTargets, ToleranceKind};

@@ -14,8 +14,8 @@ use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 
 use super::format::{fmt_percent, fmt_sig};
-use super::headline::HeadlineValue;
 use crate::context::Context;
+use crate::headline::HeadlineValue;
 use crate::quantities::{Quantity, Tenths, Volts};
 
 /// The fragment `wing_count.md` for the `paper` configuration's headline values.

@@ -10,9 +10,9 @@ use piezowing_model::aero::options::AeroOptions;
 use piezowing_model::error::Result;
 
 use crate::context::Context;
+use crate::headline::{aero_values, residual, HeadlineValue};
 use crate::inputs::targets::{PaperTargets, ToleranceKind};
 use crate::quantities::Quantity;
-use crate::report::headline::{aero_values, residual, HeadlineValue};
 
 /// The name of the one claim that gathers the sign-only targets.
 pub const SIGN_CLAIM: &str = "thrust_negative_at_check_angle_all_voltages";

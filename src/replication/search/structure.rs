@@ -11,10 +11,10 @@ use piezowing_model::structure::calibrate::calibrate_damping;
 use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::options::{AmplitudeSource, MmsEquation, StructuralOptions};
 
+use crate::headline::{residual, HeadlineValue, ValueKind};
 use crate::inputs::case::Case;
 use crate::inputs::targets::PaperTargets;
 use crate::quantities::{Quantity, Volts};
-use crate::report::headline::{residual, HeadlineValue, ValueKind};
 use crate::resolve::calibration_target;
 
 /// One combination, evaluated.

@@ -14,11 +14,11 @@ use piezowing_model::structure::steady::steady_result;
 use piezowing_model::validity::{Validity, COEXISTING, MMS_DETUNING, MMS_NONLINEAR_SHIFT};
 use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
-use crate::api::forms::{form_answer, ModelForm};
 use crate::context::wing_aerodynamics;
 use crate::inputs::case::{validate_case, CaseFile};
 use crate::inputs::targets::PaperTargets;
 use crate::inputs::uncertainty::quantity_mut;
+use crate::model_forms::{form_answer, ModelForm};
 use crate::quantities::{Quantity, Tenths, Volts};
 use crate::resolve::{resolve_variant, ResolvedVariant};
 
@@ -201,7 +201,7 @@ impl Evaluator<'_> {
 impl Evaluator<'_> {
     /// The tip amplitude (m), its verdict and its branch at each of the outputs' voltages, in
     /// the study's model form: the single mode's by [`amplitude`]; a better form's by
-    /// `api::forms::form_answer` (its tips swept over the voltages and judged by its
+    /// `model_forms::form_answer` (its tips swept over the voltages and judged by its
     /// convergence check), its branch the single mode's multiple-scales state nearest to it.
     fn tips(&self, resolved: &ResolvedVariant) -> Result<Vec<(f64, Validity, BranchKind)>> {
         let voltages = &self.outputs.voltages_v;

@@ -7,7 +7,7 @@ use rand_pcg::rand_core::Rng;
 use rand_pcg::Pcg64;
 use serde::Serialize;
 
-use super::distributions::inverse_normal_cdf;
+use crate::distributions::inverse_normal_cdf;
 
 /// Bootstrap resamples of SALib's default.
 pub const BOOTSTRAP_RESAMPLES: usize = 100;

@@ -3,7 +3,6 @@
 //!
 //! | module | content |
 //! |---|---|
-//! | [`distributions`] | bounded input distributions, the inverse normal CDF (AS 241) |
 //! | [`saltelli`] | Saltelli's design over a scrambled Sobol sequence |
 //! | [`indices`] | S1 (Saltelli 2010), ST (Jansen 1999), bootstrap intervals |
 //! | [`evaluate`] | one sample of the wing: its headline numbers, verdicts and branches |
@@ -13,12 +12,12 @@
 //! | [`output`] | the CSVs, the JSON, the sidecar and its staleness check |
 //! | [`figure`] | the bars of the indices and the distributions |
 //!
-//! The estimators (`distributions`, `saltelli`, `indices`) are generic (no polars, no wing)
+//! The estimators (`saltelli`, `indices`, and the inputs' distributions in the crate's
+//! `distributions`, which the uncertainty file's inputs name) are generic (no polars, no wing)
 //! and tested against closed forms; they sit here rather than in a crate of their own because
 //! they are small and the replication crate already compiles rand_pcg and sobol_burley only
 //! for them.
 
-pub mod distributions;
 pub mod evaluate;
 pub mod figure;
 pub mod indices;

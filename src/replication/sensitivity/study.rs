@@ -15,11 +15,11 @@ use super::indices::{blocks, reported, sobol_indices, Block, IndexRow, BOOTSTRAP
 use super::saltelli::Design;
 use super::success::{failure_note, success_study, SuccessStudy};
 use super::summary::{summarise, Summary};
-use crate::api::forms::ModelForm;
 use crate::inputs::case::{load_case_file, validate_case, CaseFile};
 use crate::inputs::source::SourceText;
 use crate::inputs::targets::PaperTargets;
 use crate::inputs::uncertainty::{load_uncertainty, quantity_mut, InputFile, Uncertainty};
+use crate::model_forms::ModelForm;
 
 /// A study's progress: called with (rows done, rows to do) after each row, from any thread.
 pub type RowProgress<'a> = &'a (dyn Fn(u64, u64) + Sync);

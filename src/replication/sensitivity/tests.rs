@@ -34,7 +34,7 @@ fn settings(n: usize) -> StudySettings {
         resamples: 20,
         phase_points: Some(64),
         strips: Some(8),
-        model: crate::api::forms::ModelForm::Single,
+        model: crate::model_forms::ModelForm::Single,
     }
 }
 
@@ -43,7 +43,7 @@ fn settings(n: usize) -> StudySettings {
 /// its digest apart from the single mode's.
 #[test]
 fn a_model_form_study_is_named_after_its_form() {
-    use crate::api::forms::{form_answer, ModelForm};
+    use crate::model_forms::{form_answer, ModelForm};
     let inputs = inputs();
     let form = ModelForm::Exact { links: 8 };
     let s = StudySettings {

@@ -17,9 +17,9 @@ use piezowing_model::structure::options::{MomentArm, PiezoQuadratic, Stiffness};
 use piezowing_model::structure::section::section_model;
 use piezowing_model::validity::{MMS_DETUNING_LIMIT, MMS_NONLINEAR_SHIFT_LIMIT};
 
+use super::format::fmt_sig;
 use crate::context::{Context, CONFIGURATIONS};
 use crate::inputs::case::load_case;
-use crate::report::format::fmt_sig;
 use crate::resolve::resolve_variant;
 
 /// Literature value of the first-mode cubic curvature coefficient of a uniform cantilever,
