@@ -6,7 +6,8 @@ use piezowing_replication::api::aero::{aero, AeroAnswer, AeroRequest, Kinematics
 use piezowing_replication::model::error::Result;
 use piezowing_replication::model_forms::ModelForm;
 
-use super::{answer, configuration, inputs, validity_lines};
+use super::answer::{answer, validity_lines};
+use super::request::{configuration, inputs};
 use crate::{AmplitudeArgs, ConfigArgs, InputArgs};
 
 /// The operating point as given on the command line.

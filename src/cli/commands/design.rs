@@ -11,7 +11,8 @@ use piezowing_replication::api::enforce_parts;
 use piezowing_replication::design::DesignOutcome;
 use piezowing_replication::model::error::Result;
 
-use super::{answer, inputs};
+use super::answer::answer;
+use super::request::inputs;
 use crate::InputArgs;
 
 pub fn run(
@@ -27,7 +28,7 @@ pub fn run(
         bounds,
         write_to,
         record_to,
-        command: super::command_line(),
+        command: super::request::command_line(),
     };
     let bar = piezowing::progress::Progress::new(1000, "design search", json, 2);
     let a = design(&question, &|n| {

@@ -11,7 +11,8 @@ use piezowing_replication::context::Inputs;
 use piezowing_replication::figures::REGISTRY;
 use piezowing_replication::model::error::{Error, ErrorKind, Result};
 
-use super::{answer, inputs as request_inputs};
+use super::answer::answer;
+use super::request::inputs as request_inputs;
 use crate::InputArgs;
 
 /// One output of the registry.

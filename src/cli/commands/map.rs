@@ -9,7 +9,8 @@ use piezowing_replication::api::map::{map, MapAnswer, MapQuestion};
 use piezowing_replication::map::{progress_total, write_map, FieldNames, MapModel, MapRequest};
 use piezowing_replication::model::error::{Error, Result};
 
-use super::{answer, configuration, inputs};
+use super::answer::answer;
+use super::request::{configuration, inputs};
 use crate::{ConfigArgs, InputArgs};
 
 /// The map's grid and model as given on the command line.

@@ -12,7 +12,8 @@ use piezowing_replication::inputs::source::EMBEDDED;
 use piezowing_replication::io::atomic::write_atomic;
 use piezowing_replication::model::error::{Error, Result};
 
-use super::{answer, inputs};
+use super::answer::answer;
+use super::request::inputs;
 use crate::InputArgs;
 
 /// What a run wrote.

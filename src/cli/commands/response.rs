@@ -5,7 +5,8 @@ use piezowing_replication::api::response::{response, ResponseAnswer, ResponseReq
 use piezowing_replication::model::error::Result;
 use piezowing_replication::model_forms::ModelForm;
 
-use super::{answer, configuration, inputs};
+use super::answer::answer;
+use super::request::{configuration, inputs};
 use crate::{ConfigArgs, InputArgs};
 
 pub fn run(

@@ -11,7 +11,8 @@ use piezowing_replication::model_forms::ModelForm;
 use piezowing_replication::sensitivity::study::MIN_BASE_POINTS;
 use piezowing_replication::sensitivity::StudySettings;
 
-use super::{answer, inputs};
+use super::answer::answer;
+use super::request::inputs;
 use crate::InputArgs;
 
 /// The study as given on the command line.

@@ -8,7 +8,8 @@ use piezowing_replication::model::structure::steady::Method;
 use piezowing_replication::model_forms::ModelForm;
 use piezowing_replication::resolve::DampingOrigin;
 
-use super::{answer, configuration, inputs, validity_lines};
+use super::answer::{answer, validity_lines};
+use super::request::{configuration, inputs};
 use crate::{AmplitudeArgs, ConfigArgs, InputArgs};
 
 pub fn run(

@@ -10,7 +10,8 @@ use piezowing_replication::model::error::Result;
 use piezowing_replication::model::validity::Validity;
 use piezowing_replication::uvlm::{answer, drive_hz, pair_case};
 
-use super::{answer as print_answer, inputs, validity_lines};
+use super::answer::{answer as print_answer, validity_lines};
+use super::request::inputs;
 use crate::{InputArgs, UvlmArgs};
 
 /// The answer: the file and the mesh, and its one result (as every command's, in `results`).
