@@ -7,10 +7,11 @@ use piezowing_model::error::Result;
 
 use crate::context::{Context, CONFIGURATIONS};
 use crate::headline::{HeadlineValue, ValueKind};
-use crate::inputs::targets::ToleranceKind;
+use crate::inputs::targets::{PaperTargets, ToleranceKind};
 use crate::io::plot::{quantity_words, quoted, Chart, LineStyle, Marker, Reference, Series};
 use crate::io::table::Table;
 use crate::product::{Figure, Product};
+use crate::quantities::Quantity;
 use crate::report::configuration_values;
 use crate::report::format::fmt_plain;
 
@@ -81,59 +82,9 @@ pub fn claims(ctx: &Context) -> Result<Vec<Product>> {
             "unit",
             quantities.iter().map(|q| q.unit().to_string()).collect(),
         );
-    let kinds = [
-        ValueKind::Prediction,
-        ValueKind::Selected,
-        ValueKind::SweepEnd,
-        ValueKind::Derived,
-        ValueKind::Calibrated,
-    ];
     for (c, (config, values)) in CONFIGURATIONS.iter().zip(&by_config).enumerate() {
-        let rows: Vec<(f64, ValueKind)> = quantities
-            .iter()
-            .map(|q| {
-                let t = targets.get(*q).expect("a claim has a target");
-                let v = values
-                    .iter()
-                    .find(|v| v.quantity == *q)
-                    .expect("both configurations report every claim");
-                // A number computed from the calibration target is drawn as the target is.
-                let kind = match v.kind {
-                    ValueKind::FromCalibration => ValueKind::Calibrated,
-                    k => k,
-                };
-                (normalised(v, t.value, t.tolerance_kind), kind)
-            })
-            .collect();
-        for kind in kinds {
-            let points: Vec<(f64, f64)> = rows
-                .iter()
-                .enumerate()
-                .filter(|(_, r)| r.1 == kind)
-                // The configurations a little apart within a row, so that neither hides the
-                // other where they agree.
-                .map(|(i, r)| (r.0, i as f64 + ROW_OFFSET[c]))
-                .collect();
-            if points.is_empty() {
-                continue;
-            }
-            let what = match kind {
-                ValueKind::Prediction | ValueKind::Beyond => "prediction",
-                ValueKind::Selected => "selected by the option search",
-                ValueKind::SweepEnd => "sweep end (no maximum)",
-                ValueKind::Derived => "derived",
-                ValueKind::Calibrated | ValueKind::FromCalibration => "calibrated",
-            };
-            chart.series.push(
-                Series::new(
-                    &format!("{}, {what}", quoted(config)),
-                    points,
-                    LineStyle::Points,
-                    c,
-                )
-                .with_marker(marker(kind)),
-            );
-        }
+        let rows = claim_rows(&quantities, targets, values);
+        push_claim_series(&mut chart, c, config, &rows);
         table = table
             .optional(
                 &format!("ratio_{config}"),
@@ -156,4 +107,70 @@ pub fn claims(ctx: &Context) -> Result<Vec<Product>> {
         table,
         chart,
     })])
+}
+
+/// Each claim's value of one configuration over the paper's ([`normalised`]) and its kind (a
+/// number computed from the calibration target drawn as the target is).
+fn claim_rows(
+    quantities: &[Quantity],
+    targets: &PaperTargets,
+    values: &[HeadlineValue],
+) -> Vec<(f64, ValueKind)> {
+    quantities
+        .iter()
+        .map(|q| {
+            let t = targets.get(*q).expect("a claim has a target");
+            let v = values
+                .iter()
+                .find(|v| v.quantity == *q)
+                .expect("both configurations report every claim");
+            // A number computed from the calibration target is drawn as the target is.
+            let kind = match v.kind {
+                ValueKind::FromCalibration => ValueKind::Calibrated,
+                k => k,
+            };
+            (normalised(v, t.value, t.tolerance_kind), kind)
+        })
+        .collect()
+}
+
+/// One configuration's claims (`c`-th colour) as a series per kind of number, each row a
+/// little apart from the other configuration's.
+fn push_claim_series(chart: &mut Chart, c: usize, config: &str, rows: &[(f64, ValueKind)]) {
+    let kinds = [
+        ValueKind::Prediction,
+        ValueKind::Selected,
+        ValueKind::SweepEnd,
+        ValueKind::Derived,
+        ValueKind::Calibrated,
+    ];
+    for kind in kinds {
+        let points: Vec<(f64, f64)> = rows
+            .iter()
+            .enumerate()
+            .filter(|(_, r)| r.1 == kind)
+            // The configurations a little apart within a row, so that neither hides the
+            // other where they agree.
+            .map(|(i, r)| (r.0, i as f64 + ROW_OFFSET[c]))
+            .collect();
+        if points.is_empty() {
+            continue;
+        }
+        let what = match kind {
+            ValueKind::Prediction | ValueKind::Beyond => "prediction",
+            ValueKind::Selected => "selected by the option search",
+            ValueKind::SweepEnd => "sweep end (no maximum)",
+            ValueKind::Derived => "derived",
+            ValueKind::Calibrated | ValueKind::FromCalibration => "calibrated",
+        };
+        chart.series.push(
+            Series::new(
+                &format!("{}, {what}", quoted(config)),
+                points,
+                LineStyle::Points,
+                c,
+            )
+            .with_marker(marker(kind)),
+        );
+    }
 }

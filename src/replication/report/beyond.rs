@@ -251,6 +251,50 @@ fn folds_table(ctx: &Context) -> Result<String> {
 
 /// The cubic single mode, N modes and the exact wing at the drive, at the file's voltages.
 fn forms_table(ctx: &Context) -> Result<String> {
+    let rows = forms_rows(ctx)?;
+    let max_modes = ctx.inputs.figures.beyond.max_modes;
+    let header = forms_header(max_modes);
+    // Transposed (one row per model form, one column per configuration and voltage): thirteen
+    // columns of forms do not fit the page, six of configurations and voltages do.
+    let mut columns: Vec<String> = vec!["model form".into()];
+    columns.extend(rows.iter().map(|r| format!("{} at {} V", r[0], r[1])));
+    let transposed: Vec<Vec<String>> = (2..header.len())
+        .map(|j| {
+            std::iter::once(header[j].clone())
+                .chain(rows.iter().map(|r| r.get(j).cloned().unwrap_or_default()))
+                .collect()
+        })
+        .collect();
+    let headers: Vec<&str> = columns.iter().map(String::as_str).collect();
+    let mut s = markdown_table(&headers, &transposed);
+    let basis = format!("`{DEFAULT_BASIS}`");
+    let _ = writeln!(
+        s,
+        "\nAll at the drive ({} Hz), the tip amplitude the first harmonic of the transverse tip \
+         displacement; each configuration with its own damping ratio (for `paper` the one \
+         calibrated on the cubic single mode). The exact wing has {} links; the N-mode models \
+         keep every cubic coupling of the configuration's options (for `paper` without the \
+         inertia term k3, as its options say), their companion functions {basis}: the first \
+         N − 1 exact modes of the stepped beam and the static deflection under the piezo \
+         couple, orthogonalised against them (N = 1 is the single mode). `{}` is the change of \
+         the tip from {} to {max_modes} modes against its limit of {}; `{}` is the single mode \
+         (Eq. 11 integrated from rest) against {max_modes} modes, the check's value that \
+         difference plus the {max_modes}-mode tip's last change, against the {} model-form \
+         tolerance.",
+        fmt_sig(ctx.variant("paper")?.model.drive_hz()),
+        ctx.exact_wing("paper")?.chain.links(),
+        MODAL_CONVERGENCE.name,
+        max_modes - 1,
+        pct(MODAL_CONVERGENCE.limit),
+        SINGLE_MODE_TRUNCATION.name,
+        pct(SINGLE_MODE_TRUNCATION.limit),
+    );
+    Ok(s)
+}
+
+/// One row per configuration and file voltage: the tip of every model form at the drive,
+/// the N-mode convergence and single-mode truncation checks, and the exact wing's angles.
+fn forms_rows(ctx: &Context) -> Result<Vec<Vec<String>>> {
     let mut rows = vec![];
     let file_voltages = &ctx.inputs.wing.drive.voltages_v;
     let grid = ctx.comparison_voltages();
@@ -301,7 +345,11 @@ fn forms_table(ctx: &Context) -> Result<String> {
             rows.push(row);
         }
     }
-    let max_modes = ctx.inputs.figures.beyond.max_modes;
+    Ok(rows)
+}
+
+/// The model forms' names, as the columns of [`forms_rows`] (transposed into rows).
+fn forms_header(max_modes: usize) -> Vec<String> {
     let mut header: Vec<String> = vec![
         "configuration".into(),
         "voltage (V)".into(),
@@ -325,42 +373,7 @@ fn forms_table(ctx: &Context) -> Result<String> {
         "exact: tan β = v/l / chord angle (deg)".into(),
         "exact: largest link rotation (deg)".into(),
     ]);
-    // Transposed (one row per model form, one column per configuration and voltage): thirteen
-    // columns of forms do not fit the page, six of configurations and voltages do.
-    let mut columns: Vec<String> = vec!["model form".into()];
-    columns.extend(rows.iter().map(|r| format!("{} at {} V", r[0], r[1])));
-    let transposed: Vec<Vec<String>> = (2..header.len())
-        .map(|j| {
-            std::iter::once(header[j].clone())
-                .chain(rows.iter().map(|r| r.get(j).cloned().unwrap_or_default()))
-                .collect()
-        })
-        .collect();
-    let headers: Vec<&str> = columns.iter().map(String::as_str).collect();
-    let mut s = markdown_table(&headers, &transposed);
-    let basis = format!("`{DEFAULT_BASIS}`");
-    let _ = writeln!(
-        s,
-        "\nAll at the drive ({} Hz), the tip amplitude the first harmonic of the transverse tip \
-         displacement; each configuration with its own damping ratio (for `paper` the one \
-         calibrated on the cubic single mode). The exact wing has {} links; the N-mode models \
-         keep every cubic coupling of the configuration's options (for `paper` without the \
-         inertia term k3, as its options say), their companion functions {basis}: the first \
-         N − 1 exact modes of the stepped beam and the static deflection under the piezo \
-         couple, orthogonalised against them (N = 1 is the single mode). `{}` is the change of \
-         the tip from {} to {max_modes} modes against its limit of {}; `{}` is the single mode \
-         (Eq. 11 integrated from rest) against {max_modes} modes, the check's value that \
-         difference plus the {max_modes}-mode tip's last change, against the {} model-form \
-         tolerance.",
-        fmt_sig(ctx.variant("paper")?.model.drive_hz()),
-        ctx.exact_wing("paper")?.chain.links(),
-        MODAL_CONVERGENCE.name,
-        max_modes - 1,
-        pct(MODAL_CONVERGENCE.limit),
-        SINGLE_MODE_TRUNCATION.name,
-        pct(SINGLE_MODE_TRUNCATION.limit),
-    );
-    Ok(s)
+    header
 }
 
 /// What the N-mode convergence and the single-mode truncation checks find, per

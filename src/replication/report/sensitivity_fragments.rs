@@ -146,77 +146,14 @@ fn with_unit(x: f64, unit: &str) -> String {
 /// The study of one configuration: what was run, each output's distribution against the
 /// paper's value, and the inputs that drive it.
 fn study_markdown(config: &str, s: &Value, record: Option<&Record>, current: bool) -> String {
-    let design = &s["design"];
-    let (n, d) = (num(design, "base_samples"), num(design, "dimensions"));
-    let rows = num(s, "rows");
-    let failed = num(s, "failed_rows");
-    let mut t = String::new();
-    t += &format!(
-        "{} base samples over {} inputs: {} model runs, of which {} failed (no steady state or a \
-         calibration without a root; counted, never mixed in).",
-        count(n),
-        count(d),
-        count(rows),
-        count(failed)
-    );
-    if let Some(r) = record {
-        let (command, wall, cores) = (&r.command, fmt_sig(r.wall_time_s), r.cores);
-        t += &match r.shards {
-            None => format!(" Made by `{command}` in {wall} s on {cores} cores;"),
-            Some(n) => format!(
-                " Made by `{command}` from {n} shards whose wall times sum to {wall} s, on up \
-                 to {cores} cores each;"
-            ),
-        };
-    }
-    t += if current {
-        " its input digest equals today's.\n\n"
-    } else {
-        " **its input digest is not today's: the study is stale** (rerun its command).\n\n"
-    };
+    let mut t = study_summary(s, record, current);
     let empty = Vec::new();
     let outputs = s["outputs"].as_array().unwrap_or(&empty);
     let mut dist_rows = vec![];
     let mut driver_rows = vec![];
     for o in outputs {
         let name = o["output"].as_str().unwrap_or("?");
-        let unit = o["unit"].as_str().unwrap_or("");
-        let paper = num(o, "paper");
-        let dist = &o["distribution"];
-        let (q05, q95) = (num(dist, "q05"), num(dist, "q95"));
-        let paper_cell = if !paper.is_finite() {
-            "—".to_string()
-        } else if !q05.is_finite() {
-            with_unit(paper, unit)
-        } else if (q05..=q95).contains(&paper) {
-            format!("{}: inside", with_unit(paper, unit))
-        } else {
-            format!("{}: **outside**", with_unit(paper, unit))
-        };
-        dist_rows.push(vec![
-            format!("`{name}`"),
-            with_unit(num(o, "nominal"), unit),
-            if dist.is_object() {
-                format!(
-                    "{} ± {}",
-                    fmt_sig(num(dist, "mean")),
-                    fmt_sig(num(dist, "std"))
-                )
-            } else {
-                "—".into()
-            },
-            if q05.is_finite() {
-                format!("{} – {}", fmt_sig(q05), fmt_sig(q95))
-            } else {
-                "—".into()
-            },
-            paper_cell,
-            format!(
-                "{} / {}",
-                percent(num(o, "invalid_fraction")),
-                percent(num(o, "jump_fraction"))
-            ),
-        ]);
+        dist_rows.push(distribution_row(o));
         driver_rows.push(vec![format!("`{name}`"), drivers(&o["indices"])]);
     }
     t += &markdown_table(
@@ -251,6 +188,90 @@ fn study_markdown(config: &str, s: &Value, record: Option<&Record>, current: boo
         "\nTotal (S_T, Jansen) and first-order (S_1, Saltelli 2010) indices with their 95% \
          bootstrap half-widths; inputs with S_T below {DRIVER_ST} are not listed.\n"
     );
+    t += &study_notes(s);
+    t
+}
+
+/// The study's size (base samples, inputs, model runs, failures), how it was made, and
+/// whether its input digest is today's.
+fn study_summary(s: &Value, record: Option<&Record>, current: bool) -> String {
+    let design = &s["design"];
+    let (n, d) = (num(design, "base_samples"), num(design, "dimensions"));
+    let rows = num(s, "rows");
+    let failed = num(s, "failed_rows");
+    let mut t = String::new();
+    t += &format!(
+        "{} base samples over {} inputs: {} model runs, of which {} failed (no steady state or a \
+         calibration without a root; counted, never mixed in).",
+        count(n),
+        count(d),
+        count(rows),
+        count(failed)
+    );
+    if let Some(r) = record {
+        let (command, wall, cores) = (&r.command, fmt_sig(r.wall_time_s), r.cores);
+        t += &match r.shards {
+            None => format!(" Made by `{command}` in {wall} s on {cores} cores;"),
+            Some(n) => format!(
+                " Made by `{command}` from {n} shards whose wall times sum to {wall} s, on up \
+                 to {cores} cores each;"
+            ),
+        };
+    }
+    t += if current {
+        " its input digest equals today's.\n\n"
+    } else {
+        " **its input digest is not today's: the study is stale** (rerun its command).\n\n"
+    };
+    t
+}
+
+/// One output's row of the distribution table: its nominal value, mean ± std, 5–95% band,
+/// the paper's value against the band, and the shares of failed checks and of jumps.
+fn distribution_row(o: &Value) -> Vec<String> {
+    let name = o["output"].as_str().unwrap_or("?");
+    let unit = o["unit"].as_str().unwrap_or("");
+    let paper = num(o, "paper");
+    let dist = &o["distribution"];
+    let (q05, q95) = (num(dist, "q05"), num(dist, "q95"));
+    let paper_cell = if !paper.is_finite() {
+        "—".to_string()
+    } else if !q05.is_finite() {
+        with_unit(paper, unit)
+    } else if (q05..=q95).contains(&paper) {
+        format!("{}: inside", with_unit(paper, unit))
+    } else {
+        format!("{}: **outside**", with_unit(paper, unit))
+    };
+    vec![
+        format!("`{name}`"),
+        with_unit(num(o, "nominal"), unit),
+        if dist.is_object() {
+            format!(
+                "{} ± {}",
+                fmt_sig(num(dist, "mean")),
+                fmt_sig(num(dist, "std"))
+            )
+        } else {
+            "—".into()
+        },
+        if q05.is_finite() {
+            format!("{} – {}", fmt_sig(q05), fmt_sig(q95))
+        } else {
+            "—".into()
+        },
+        paper_cell,
+        format!(
+            "{} / {}",
+            percent(num(o, "invalid_fraction")),
+            percent(num(o, "jump_fraction"))
+        ),
+    ]
+}
+
+/// The study's notes as a list (empty where it has none).
+fn study_notes(s: &Value) -> String {
+    let mut t = String::new();
     let notes: Vec<&str> = s["notes"]
         .as_array()
         .map(|n| n.iter().filter_map(Value::as_str).collect())

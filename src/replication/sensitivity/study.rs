@@ -425,55 +425,7 @@ fn output_study(
         .as_ref()
         .is_some_and(|s| s.std > NO_SPREAD * s.mean.abs().max(f64::MIN_POSITIVE));
     let base_points = rows.len() / (d + 2);
-    let n = p.design.base_samples;
-    let indices = if varies && n < MIN_BASE_POINTS {
-        notes.push(format!(
-            "{}: the study has {n} base samples, fewer than the {MIN_BASE_POINTS} indices need: no indices (give --base-samples {MIN_BASE_POINTS} or more)",
-            key.key()
-        ));
-        None
-    } else if varies && full.len() < base_points {
-        notes.push(format!(
-            "{}: {} of {base_points} base points have a row without an answer: the rest are a sample conditioned on success, on which the inputs are not independent, so indices computed on it are not Sobol indices; none reported (the success indicator's indices say which inputs decide whether there is an answer)",
-            key.key(),
-            base_points - full.len()
-        ));
-        None
-    } else if varies {
-        sobol_indices(
-            &full,
-            p.settings.resamples,
-            u64::from(p.settings.seed) << 8 | k as u64,
-        )
-    } else {
-        notes.push(format!(
-            "{}: no spread (std below {NO_SPREAD} of the mean): no indices",
-            key.key()
-        ));
-        None
-    };
-    let indices = indices.map(|ix| {
-        ix.iter()
-            .zip(&p.inputs)
-            .map(|(x, input)| {
-                let (s1, st) = (reported(x.s1, x.s1_conf), reported(x.st, x.st_conf));
-                for (name, r) in [("S1", s1), ("ST", st)] {
-                    if r.clamped {
-                        notes.push(format!(
-                            "{} / {}: {name} estimated negative with an interval covering zero: reported as 0",
-                            key.key(),
-                            input.name
-                        ));
-                    }
-                }
-                IndexRow {
-                    input: input.name.clone(),
-                    s1,
-                    st,
-                }
-            })
-            .collect()
-    });
+    let indices = output_indices(p, k, &key.key(), (varies, &full, base_points), notes);
     let y0 = nominal.values[k];
     let elasticities = shifted
         .iter()
@@ -500,6 +452,68 @@ fn output_study(
         indices,
         elasticities,
     }
+}
+
+/// The Sobol indices of output `k` (named `key`) over the `full` base points: none, with a
+/// note, where the study has too few base samples, where some base point has no answer (the
+/// rest are not independent), or where the output does not vary; a negative estimate whose
+/// interval covers zero is reported as 0, with a note.
+fn output_indices(
+    p: &Prepared,
+    k: usize,
+    key: &str,
+    (varies, full, base_points): (bool, &[Block], usize),
+    notes: &mut Vec<String>,
+) -> Option<Vec<IndexRow>> {
+    let n = p.design.base_samples;
+    let indices = if varies && n < MIN_BASE_POINTS {
+        notes.push(format!(
+            "{}: the study has {n} base samples, fewer than the {MIN_BASE_POINTS} indices need: no indices (give --base-samples {MIN_BASE_POINTS} or more)",
+            key
+        ));
+        None
+    } else if varies && full.len() < base_points {
+        notes.push(format!(
+            "{}: {} of {base_points} base points have a row without an answer: the rest are a sample conditioned on success, on which the inputs are not independent, so indices computed on it are not Sobol indices; none reported (the success indicator's indices say which inputs decide whether there is an answer)",
+            key,
+            base_points - full.len()
+        ));
+        None
+    } else if varies {
+        sobol_indices(
+            full,
+            p.settings.resamples,
+            u64::from(p.settings.seed) << 8 | k as u64,
+        )
+    } else {
+        notes.push(format!(
+            "{}: no spread (std below {NO_SPREAD} of the mean): no indices",
+            key
+        ));
+        None
+    };
+    indices.map(|ix| {
+        ix.iter()
+            .zip(&p.inputs)
+            .map(|(x, input)| {
+                let (s1, st) = (reported(x.s1, x.s1_conf), reported(x.st, x.st_conf));
+                for (name, r) in [("S1", s1), ("ST", st)] {
+                    if r.clamped {
+                        notes.push(format!(
+                            "{} / {}: {name} estimated negative with an interval covering zero: reported as 0",
+                            key,
+                            input.name
+                        ));
+                    }
+                }
+                IndexRow {
+                    input: input.name.clone(),
+                    s1,
+                    st,
+                }
+            })
+            .collect()
+    })
 }
 
 /// How many of the rows `ab` lie on each branch at the output's voltage (`branch` of a row).
