@@ -87,7 +87,7 @@ fn digest(wing_overrides: &[String], micro_overrides: &[String]) -> Result<Strin
                 sig(avg(2.0 * aero.constants.stall_angle_max_rad)?.mean_lift_n)
             );
             // The drive field against the coercive field (the check the coercive field feeds).
-            for c in piezowing_model::structure::steady::drive_checks(&v.model, volt) {
+            for c in piezowing_model::verdict::drive_checks(&v.model, volt) {
                 let _ = writeln!(s, "    {}={}", c.name, sig(c.value));
             }
         }
@@ -141,7 +141,7 @@ fn digest_snapshot() {
 /// Every headline value (as computed), and the option searches' winners are the file's
 /// `paper` configurations.
 /// One line per value: key, configuration, value, unit, kind and verdict.
-fn values_digest(values: &[piezowing_replication::report::headline::HeadlineValue]) -> String {
+fn values_digest(values: &[piezowing_replication::headline::HeadlineValue]) -> String {
     let mut s = String::new();
     for v in values {
         // The verdict is pinned with the number: a change of a limit or a check shows here.
@@ -170,9 +170,7 @@ fn beyond_snapshot() {
     let ctx = common::context();
     let values: Vec<_> = ["paper", "consistent"]
         .iter()
-        .flat_map(|name| {
-            piezowing_replication::report::headline::beyond_values(&ctx, name).unwrap()
-        })
+        .flat_map(|name| piezowing_replication::headline::beyond_values(&ctx, name).unwrap())
         .collect();
     assert!(values.len() > 20, "{}", values.len());
     settings().bind(|| insta::assert_snapshot!("beyond", values_digest(&values)));

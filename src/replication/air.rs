@@ -14,8 +14,8 @@ use piezowing_model::validity::Validity;
 use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
 use crate::context::Context;
+use crate::headline::{HeadlineValue, ValueKind};
 use crate::quantities::{Quantity, Volts};
-use crate::report::headline::{HeadlineValue, ValueKind};
 
 /// Relative change of the tip between two iterations at which the fixed point is taken.
 const FIXED_POINT_TOLERANCE: f64 = 1e-9;

@@ -27,10 +27,10 @@ use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 use rayon::prelude::*;
 
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::{HeadlineValue, ValueKind};
 use crate::inputs::case::Case;
 use crate::inputs::targets::PaperTargets;
 use crate::quantities::{Quantity, UvlmQuantity as U, Volts};
-use crate::report::headline::{HeadlineValue, ValueKind};
 
 /// The rigid cases: the paper's flapping angle at each voltage (Section 4, a comparison
 /// target, read from the targets file) flown as rigid flapping, and the rows named after it.

@@ -3,15 +3,16 @@
 
 use std::path::PathBuf;
 
-use piezowing_replication::api::forms::ModelForm;
 use piezowing_replication::api::sensitivity::{
     enforce_study, study, SensitivityAnswer, SensitivityQuestion, StudyRun,
 };
 use piezowing_replication::model::error::Result;
+use piezowing_replication::model_forms::ModelForm;
 use piezowing_replication::sensitivity::study::MIN_BASE_POINTS;
 use piezowing_replication::sensitivity::StudySettings;
 
-use super::{answer, inputs};
+use super::answer::answer;
+use super::request::inputs;
 use crate::InputArgs;
 
 /// The study as given on the command line.

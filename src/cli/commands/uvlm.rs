@@ -6,7 +6,8 @@ use piezowing_replication::api::uvlm::{uvlm, UvlmAnswer, UvlmMotion, UvlmRequest
 use piezowing_replication::model::aero::uvlm::UvlmSettings;
 use piezowing_replication::model::error::Result;
 
-use super::{answer as print_answer, configuration, inputs, validity_lines};
+use super::answer::{answer as print_answer, validity_lines};
+use super::request::{configuration, inputs};
 use crate::{ConfigArgs, InputArgs, UvlmArgs};
 
 pub fn run(json: bool, input: &InputArgs, config: &ConfigArgs, a: &UvlmArgs) -> Result<()> {

@@ -9,11 +9,12 @@ use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 use piezowing_model::structure::options::AmplitudeSource;
 
+use super::format::shown;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
-use super::headline::{HeadlineValue, ValueKind};
 use super::search_fragments::{ablation_markdown, aero_search_markdown, structure_search_markdown};
 use super::Report;
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::{HeadlineValue, ValueKind};
 use crate::inputs::targets::{PaperTargets, ToleranceKind};
 use crate::product::Product;
 use crate::quantities::Quantity;
@@ -45,7 +46,7 @@ pub fn all(report: &Report, ctx: &Context, mismatches: &[String]) -> Result<Vec<
         fragment("microcantilever", microcantilever(ctx)?),
         fragment(
             "verification",
-            crate::verification::verification_markdown(ctx)?,
+            super::verification::verification_markdown(ctx)?,
         ),
     ])
 }
@@ -95,18 +96,6 @@ pub fn beyond_markdown(beyond: &[HeadlineValue]) -> String {
          damping).\n",
     );
     s
-}
-
-/// A headline value as the book shows it.
-pub fn shown(v: &HeadlineValue) -> String {
-    match (v.value, v.kind) {
-        (None, _) if matches!(v.quantity, Quantity::Payload(..)) => {
-            "not reported (the thrust is negative)".into()
-        }
-        (None, _) => "none in range".into(),
-        (Some(x), ValueKind::SweepEnd) => format!("{} (sweep end)", fmt_sig(x)),
-        (Some(x), _) => fmt_sig(x),
-    }
 }
 
 /// Whether the model holds where a value was computed: "yes", or "**no**" with the failed

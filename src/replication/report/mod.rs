@@ -6,16 +6,17 @@
 mod air_fragments;
 pub mod assumptions;
 pub mod beyond;
+pub mod check_words;
 mod design_fragments;
 pub mod format;
 pub mod fragments;
-pub mod headline;
 mod search_fragments;
 mod sensitivity_fragments;
 pub mod survival;
 mod uvlm_fragments;
 pub mod validity;
 pub mod verdict;
+pub mod verification;
 pub mod wing_count;
 
 use rayon::prelude::*;
@@ -26,12 +27,12 @@ use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::{aero_values, structural_values, HeadlineValue};
 use crate::inputs::case::DampingSpec;
 use crate::io::table::Table;
 use crate::product::Product;
 use crate::search::aero::{self as aero_search, AeroTrial};
 use crate::search::structure::{self as structure_search, StructuralTrial};
-use headline::{aero_values, structural_values, HeadlineValue};
 
 /// One row of the ablation: one aerodynamic option changed from the `paper` configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -71,9 +72,9 @@ pub fn configuration_values(ctx: &Context, name: &str) -> Result<Vec<HeadlineVal
         aero.operating.flight_speed_m_s,
         aero.operating.theta_a_check_rad,
     );
-    headline::attach_aero_validity(&mut aero_out, &out, ctx, name)?;
+    crate::headline::attach_aero_validity(&mut aero_out, &out, ctx, name)?;
     out.extend(aero_out);
-    headline::mark_selected(&mut out, &ctx.inputs.targets);
+    crate::headline::mark_selected(&mut out, &ctx.inputs.targets);
     Ok(out)
 }
 
@@ -220,7 +221,7 @@ pub fn build_beyond(ctx: &Context) -> Result<Vec<Product>> {
                 .par_iter()
                 .map(|name| {
                     timed(&format!("report: beyond values {name}"), || {
-                        headline::beyond_values(ctx, name)
+                        crate::headline::beyond_values(ctx, name)
                     })
                 })
                 .collect::<Result<Vec<_>>>()

@@ -7,8 +7,8 @@ use piezowing_model::error::Result;
 
 use super::format::{fmt_sig, markdown_table};
 use super::fragments::holds;
-use super::headline::HeadlineValue;
 use crate::context::{Context, CONFIGURATIONS};
+use crate::headline::HeadlineValue;
 use crate::quantities::{Quantity, Tenths, UvlmQuantity as U, Volts};
 
 /// The value of `q` for configuration `config` among `values`.

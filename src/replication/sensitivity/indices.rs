@@ -7,7 +7,7 @@ use rand_pcg::rand_core::Rng;
 use rand_pcg::Pcg64;
 use serde::Serialize;
 
-use super::distributions::inverse_normal_cdf;
+use crate::distributions::inverse_normal_cdf;
 
 /// Bootstrap resamples of SALib's default.
 pub const BOOTSTRAP_RESAMPLES: usize = 100;
@@ -172,6 +172,14 @@ pub struct Reported {
     pub value: f64,
     pub conf: f64,
     pub clamped: bool,
+}
+
+/// S1 and ST of one input for one output, as reported.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IndexRow {
+    pub input: String,
+    pub s1: Reported,
+    pub st: Reported,
 }
 
 /// The reported form of an estimate and its half-width.
