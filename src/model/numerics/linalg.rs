@@ -115,6 +115,66 @@ pub fn lu_solve_in_place(m: &mut [f64], n: usize, x: &mut [f64]) -> Result<()> {
     }
 }
 
+/// An LU factorisation with partial pivoting (row-major n × n), factored once and solved for
+/// many right-hand sides (the vortex lattice's bound matrix, every step of a cycle).
+#[derive(Debug, Clone, PartialEq)]
+pub struct LuFactors {
+    n: usize,
+    m: Vec<f64>,
+    perm: Vec<usize>,
+}
+
+impl LuFactors {
+    /// Factor `m` (row-major n × n, consumed); `what` names the matrix in the error of a
+    /// zero or NaN pivot.
+    pub fn new(mut m: Vec<f64>, n: usize, what: &'static str) -> Result<Self> {
+        let mut perm: Vec<usize> = (0..n).collect();
+        for col in 0..n {
+            let p = (col..n)
+                .max_by(|&i, &j| m[i * n + col].abs().total_cmp(&m[j * n + col].abs()))
+                .unwrap_or(col);
+            let pivot = m[p * n + col].abs();
+            if pivot.is_nan() || pivot == 0.0 {
+                return Err(Error::Singular { what });
+            }
+            if p != col {
+                for k in 0..n {
+                    m.swap(col * n + k, p * n + k);
+                }
+                perm.swap(col, p);
+            }
+            let d = m[col * n + col];
+            for row in col + 1..n {
+                let f = m[row * n + col] / d;
+                m[row * n + col] = f;
+                if f != 0.0 {
+                    let (top, bottom) = m.split_at_mut(row * n);
+                    let pivot_row = &top[col * n + col + 1..col * n + n];
+                    for (x, y) in bottom[col + 1..n].iter_mut().zip(pivot_row) {
+                        *x -= f * y;
+                    }
+                }
+            }
+        }
+        Ok(Self { n, m, perm })
+    }
+
+    /// x with A x = b.
+    pub fn solve(&self, b: &[f64]) -> Vec<f64> {
+        let n = self.n;
+        let mut x: Vec<f64> = self.perm.iter().map(|&p| b[p]).collect();
+        for i in 0..n {
+            let s: f64 = (0..i).map(|k| self.m[i * n + k] * x[k]).sum();
+            x[i] -= s;
+        }
+        for i in (0..n).rev() {
+            let s: f64 = (i + 1..n).map(|k| self.m[i * n + k] * x[k]).sum();
+            x[i] = (x[i] - s) / self.m[i * n + i];
+        }
+        x
+    }
+}
+
 mod hessenberg_qr;
 mod symmetric_eigen;
 pub use hessenberg_qr::{eigenvalues, Complex};

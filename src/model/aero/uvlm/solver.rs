@@ -19,7 +19,8 @@ use super::kernel::{add, cross, dot, scale, sub, Segments, Vec3};
 use super::motion::{Kinematics, SpanMotion, SpanPose};
 use super::wake::{merged_far_wake, wake_segments, FarGrid};
 use super::{PairCase, PairLoad, UvlmResult, UvlmSettings};
-use crate::error::{Error, Result};
+use crate::error::Result;
+use crate::numerics::linalg::LuFactors;
 
 /// A segment of an influence matrix: end points and the rings it belongs to (Γ[plus] − Γ[minus]).
 type Influencer = (Vec3, Vec3, Option<usize>, Option<usize>);
@@ -33,63 +34,6 @@ fn lattice(case: &PairCase, s: &UvlmSettings) -> Lattice {
         case.length_m,
         case.root_gap_m,
     )
-}
-
-/// An LU factorisation with partial pivoting (row-major n × n), solved many times.
-struct Lu {
-    n: usize,
-    m: Vec<f64>,
-    perm: Vec<usize>,
-}
-
-impl Lu {
-    fn new(mut m: Vec<f64>, n: usize) -> Result<Self> {
-        let mut perm: Vec<usize> = (0..n).collect();
-        for col in 0..n {
-            let p = (col..n)
-                .max_by(|&i, &j| m[i * n + col].abs().total_cmp(&m[j * n + col].abs()))
-                .unwrap_or(col);
-            let pivot = m[p * n + col].abs();
-            if pivot.is_nan() || pivot == 0.0 {
-                return Err(Error::Singular {
-                    what: "the vortex-lattice influence matrix",
-                });
-            }
-            if p != col {
-                for k in 0..n {
-                    m.swap(col * n + k, p * n + k);
-                }
-                perm.swap(col, p);
-            }
-            let d = m[col * n + col];
-            for row in col + 1..n {
-                let f = m[row * n + col] / d;
-                m[row * n + col] = f;
-                if f != 0.0 {
-                    let (top, bottom) = m.split_at_mut(row * n);
-                    let pivot_row = &top[col * n + col + 1..col * n + n];
-                    for (x, y) in bottom[col + 1..n].iter_mut().zip(pivot_row) {
-                        *x -= f * y;
-                    }
-                }
-            }
-        }
-        Ok(Self { n, m, perm })
-    }
-
-    fn solve(&self, b: &[f64]) -> Vec<f64> {
-        let n = self.n;
-        let mut x: Vec<f64> = self.perm.iter().map(|&p| b[p]).collect();
-        for i in 0..n {
-            let s: f64 = (0..i).map(|k| self.m[i * n + k] * x[k]).sum();
-            x[i] -= s;
-        }
-        for i in (0..n).rev() {
-            let s: f64 = (i + 1..n).map(|k| self.m[i * n + k] * x[k]).sum();
-            x[i] = (x[i] - s) / self.m[i * n + i];
-        }
-        x
-    }
 }
 
 /// The influence matrix A_ij = n_i · v_j(p_i) of unit rings (with the mirror image) at the
@@ -156,7 +100,7 @@ pub fn steady_pair(case: &PairCase, s: &UvlmSettings) -> Result<UvlmResult> {
     let normals = vec![normal; lat.rings()];
     let a = influence(&lat.collocation, &normals, &segs, lat.rings());
     let rhs: Vec<f64> = lat.collocation.iter().map(|_| -dot(u, normal)).collect();
-    let gamma = Lu::new(a, lat.rings())?.solve(&rhs);
+    let gamma = LuFactors::new(a, lat.rings(), "the vortex-lattice influence matrix")?.solve(&rhs);
     let mut all = Segments::with_capacity(segs.len());
     let mut loaded = vec![];
     for (k, (a, b, plus, minus)) in segs.iter().enumerate() {
@@ -268,7 +212,7 @@ struct Run<'a> {
     dt: f64,
     u: Vec3,
     /// LU of the bound matrix per phase of the cycle (one for a wing that keeps its shape).
-    lu: Vec<Option<Lu>>,
+    lu: Vec<Option<LuFactors>>,
     gamma: Vec<f64>,
     previous: Vec<f64>,
     /// Wake vertex rows, newest (the trailing edge now) first.
@@ -413,7 +357,11 @@ impl<'a> Run<'a> {
                 .map(|b| (w.vertices[b.a], w.vertices[b.b], b.plus, b.minus))
                 .collect();
             let a = influence(&w.colloc, &w.normals, &segs, lat.rings());
-            self.lu[phase] = Some(Lu::new(a, lat.rings())?);
+            self.lu[phase] = Some(LuFactors::new(
+                a,
+                lat.rings(),
+                "the vortex-lattice influence matrix",
+            )?);
         }
         let gamma = self.lu[phase]
             .as_ref()

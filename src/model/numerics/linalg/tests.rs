@@ -94,3 +94,16 @@ fn eigenvalues_of_a_similar_matrix_with_a_complex_pair() {
     assert!((ev[3].re + 0.2).abs() < 1e-12);
     assert!((ev[4].re - 1e-6).abs() < 1e-12);
 }
+
+#[test]
+fn lu_factors_solve_many_right_hand_sides_as_one_solve_each() {
+    let a = vec![0.0, 2.0, 1.0, 1.0, 1.0, 0.0, 3.0, 0.0, 1.0];
+    let lu = LuFactors::new(a.clone(), 3, "a test matrix").unwrap();
+    for b in [[1.0, 2.0, 3.0], [-4.0, 0.5, 2.0]] {
+        let x = lu.solve(&b);
+        let y = lu_solve(&a, 3, &b).unwrap();
+        assert!(x.iter().zip(&y).all(|(p, q)| (p - q).abs() < 1e-14), "{x:?} {y:?}");
+    }
+    let singular = LuFactors::new(vec![1.0, 2.0, 2.0, 4.0], 2, "a singular matrix");
+    assert!(matches!(singular, Err(Error::Singular { what: "a singular matrix" })));
+}
