@@ -20,11 +20,17 @@ fn every_structural_form_drives_the_lattice_with_its_verdict() {
         ..UvlmSettings::default()
     };
     let single = flexible_pair(&ctx, "paper", 90.0, &s).unwrap();
-    let single_answer = single.answer.as_ref().expect("the single mode does not fold at 24 mm");
+    let single_answer = single
+        .answer
+        .as_ref()
+        .expect("the single mode does not fold at 24 mm");
     let (modes, modes_validity) = modes_pair(&ctx, "paper", 90.0, &s).unwrap();
     let (exact, exact_validity) = exact_pair(&ctx, "paper", 90.0, &s).unwrap();
     let lifts = [single_answer.lift_n, modes.lift_n, exact.lift_n];
-    println!("lift single {:.5} N, modes {:.5} N, exact {:.5} N", lifts[0], lifts[1], lifts[2]);
+    println!(
+        "lift single {:.5} N, modes {:.5} N, exact {:.5} N",
+        lifts[0], lifts[1], lifts[2]
+    );
     for l in &lifts[1..] {
         assert!((l / lifts[0] - 1.0).abs() < 0.1, "{lifts:?}");
     }
