@@ -490,5 +490,57 @@ pub fn uvlm_rows(ctx: &Context) -> Result<Vec<HeadlineValue>> {
             &c.validity,
         ));
     }
+    rows.extend(form_rows(ctx, &points, &s)?);
+    Ok(rows)
+}
+
+/// The lattice driven by the N-mode model's and the exact wing's own cycles, at the voltages
+/// among `points` whose tip the paper quotes: the `uvlm_modes_*` and `uvlm_exact_*` rows.
+fn form_rows(
+    ctx: &Context,
+    points: &[(&str, f64)],
+    s: &UvlmSettings,
+) -> Result<Vec<HeadlineValue>> {
+    let targets = &ctx.inputs.targets;
+    let quoted: Vec<(&str, f64)> = points
+        .iter()
+        .copied()
+        .filter(|(_, v)| targets.get(Quantity::TipAmplitude(Volts::of(*v))).is_some())
+        .collect();
+    type Form = fn(&Context, &str, f64, &UvlmSettings) -> Result<(UvlmResult, Validity)>;
+    let forms: [(Form, fn(Volts) -> Quantity, fn(Volts) -> Quantity); 2] = [
+        (
+            modes_pair,
+            Quantity::UvlmModesLift,
+            Quantity::UvlmModesThrust,
+        ),
+        (
+            exact_pair,
+            Quantity::UvlmExactLift,
+            Quantity::UvlmExactThrust,
+        ),
+    ];
+    let mut rows = vec![];
+    for (form, lift, thrust) in forms {
+        let answers = quoted
+            .par_iter()
+            .map(|&(name, v)| form(ctx, name, v, s))
+            .collect::<Result<Vec<_>>>()?;
+        for (&(name, v), (answer, validity)) in quoted.iter().zip(&answers) {
+            let volts = Volts::of(v);
+            for (quantity, value) in [
+                (lift(volts), grams_force(answer.lift_n)),
+                (thrust(volts), answer.thrust_n),
+            ] {
+                rows.push(HeadlineValue {
+                    quantity,
+                    config: name.to_string(),
+                    value: Some(value),
+                    kind: ValueKind::Beyond,
+                    validity: Some(validity.clone()),
+                });
+            }
+        }
+    }
     Ok(rows)
 }

@@ -102,8 +102,16 @@ fn lu_factors_solve_many_right_hand_sides_as_one_solve_each() {
     for b in [[1.0, 2.0, 3.0], [-4.0, 0.5, 2.0]] {
         let x = lu.solve(&b);
         let y = lu_solve(&a, 3, &b).unwrap();
-        assert!(x.iter().zip(&y).all(|(p, q)| (p - q).abs() < 1e-14), "{x:?} {y:?}");
+        assert!(
+            x.iter().zip(&y).all(|(p, q)| (p - q).abs() < 1e-14),
+            "{x:?} {y:?}"
+        );
     }
     let singular = LuFactors::new(vec![1.0, 2.0, 2.0, 4.0], 2, "a singular matrix");
-    assert!(matches!(singular, Err(Error::Singular { what: "a singular matrix" })));
+    assert!(matches!(
+        singular,
+        Err(Error::Singular {
+            what: "a singular matrix"
+        })
+    ));
 }
