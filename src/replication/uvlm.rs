@@ -508,7 +508,8 @@ fn form_rows(
         .filter(|(_, v)| targets.get(Quantity::TipAmplitude(Volts::of(*v))).is_some())
         .collect();
     type Form = fn(&Context, &str, f64, &UvlmSettings) -> Result<(UvlmResult, Validity)>;
-    let forms: [(Form, fn(Volts) -> Quantity, fn(Volts) -> Quantity); 2] = [
+    type Row = fn(Volts) -> Quantity;
+    let forms: [(Form, Row, Row); 2] = [
         (
             modes_pair,
             Quantity::UvlmModesLift,
