@@ -303,12 +303,15 @@ impl Square {
             }
             let s = (p * p + q * q + r * r).sqrt().copysign(p);
             if s != 0.0 {
-                let sub = self.at(k, k - 1);
+                // The subdiagonal (k, k − 1) exists only below the first row: with k = m = l
+                // (possibly 0) nothing is written.
                 if k == m {
                     if l != m {
+                        let sub = self.at(k, k - 1);
                         self.v[sub] = -self.v[sub];
                     }
                 } else {
+                    let sub = self.at(k, k - 1);
                     self.v[sub] = -s * x;
                 }
                 p += s;
