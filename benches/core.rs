@@ -169,20 +169,20 @@ const EXACT_VOLTAGE_V: f64 = 120.0;
 const MAP_ROW_FREQUENCIES: usize = 200;
 
 fn map_row(c: &mut Criterion) {
-    use piezowing_replication::inputs::targets::PaperTargets;
-    use piezowing_replication::inputs::{case::load_case, source::DataSource};
-    use piezowing_replication::map::{response_map, MapRequest};
+    use piezowing_core::inputs::targets::PaperTargets;
+    use piezowing_core::inputs::{case::load_case, source::DataSource};
+    use piezowing_core::map::{response_map, MapRequest};
     let source = DataSource::embedded();
     let case = load_case(&source.read("wing.toml").expect("embedded"), &[]).expect("wing.toml");
     let targets = PaperTargets::load(&source.read("paper_targets.toml").expect("embedded"))
         .expect("paper_targets.toml");
-    let variant = piezowing_replication::resolve::resolve_variant(&case, "paper", &targets)
+    let variant = piezowing_core::resolve::resolve_variant(&case, "paper", &targets)
         .expect("the paper configuration resolves");
     let request = MapRequest::new((30.0, 60.0, MAP_ROW_FREQUENCIES), (120.0, 120.0, 1));
     let row = response_map(&case, &variant, &request, &|_| {}).expect("the map row");
     assert_ne!(
         row.rows[0].folds.source,
-        piezowing_replication::map::FoldSource::None
+        piezowing_core::map::FoldSource::None
     );
     c.bench_function("map_row_200_cells_120v", |b| {
         b.iter(|| response_map(&case, &variant, black_box(&request), &|_| {}).expect("map row"))

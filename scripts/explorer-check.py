@@ -258,6 +258,11 @@ class Page:
 # ---------------------------------------------------------------------------------------------
 # The reference: what the command line prints for the page's commands.
 
+# The module carries the light core (the parameter files' parser and rules, every model form),
+# so that it computes nothing the command line does not; as base64 with its scripts it stays
+# under 2 MiB.
+MAX_WEIGHT_BYTES = 2 << 20
+
 def run_command(binary, command):
     """Run a command the page printed, with --json; (exit code, JSON or None, stderr)."""
     argv = shlex.split(command)
@@ -471,8 +476,8 @@ def main():
     data = os.path.join(args.html, "explorer", "configurations.js")
     weight = sum(os.path.getsize(p) for p in (module, script, data))
     n_failed = 0
-    if weight >= 1 << 20:
-        print(f"explorer-check: FAIL the module and its scripts weigh {weight} bytes (limit 1 MiB)")
+    if weight >= MAX_WEIGHT_BYTES:
+        print(f"explorer-check: FAIL the module and its scripts weigh {weight} bytes (limit {MAX_WEIGHT_BYTES >> 20} MiB)")
         n_failed += 1
     browser = Chromium(args.chromium)
     timings = []

@@ -129,28 +129,42 @@ fn negative_numbers_are_values_not_flags() {
     assert_eq!(v["results"], split["results"]);
 }
 
-/// A changed layer keeps Table 2's quoted mass in the payload, and the run says so; the paper's
-/// own file, whose quoted masses equal density × volume, says nothing.
+/// A changed layer weighs what it is: its quoted mass follows it (density × volume), so the
+/// payload falls by the added wing's weight, and the run says so; the paper's own file, whose
+/// quoted masses equal density × volume, says nothing.
 #[test]
-fn a_quoted_mass_that_no_longer_fits_the_layer_is_a_warning() {
+fn a_changed_layer_carries_its_own_mass_into_the_payload() {
     let says = |v: &serde_json::Value| {
         v["warnings"].as_array().is_some_and(|w| {
-            w.iter()
-                .any(|x| x.as_str().is_some_and(|s| s.contains("quoted_mass")))
+            w.iter().any(|x| {
+                x.as_str()
+                    .is_some_and(|s| s.contains("quoted_mass") && s.contains("follows"))
+            })
         })
     };
     let plain = json(&["aero", "--voltage", "60", "--json"]);
     assert!(!says(&plain), "{plain}");
-    let changed = json(&[
-        "aero",
-        "--set",
-        "structure.substrate.length=0.05",
-        "--keep-damping",
-        "--voltage",
-        "60",
-        "--json",
-    ]);
-    assert!(says(&changed), "{changed}");
+    let at = |length: &str| {
+        json(&[
+            "aero",
+            "--set",
+            &format!("structure.substrate.length={length}"),
+            "--keep-damping",
+            "--tip-amplitude",
+            "0.01",
+            "--json",
+        ])
+    };
+    let (short, long) = (at("0.04"), at("0.05"));
+    assert!(says(&long), "{long}");
+    // A 10 mm longer Mylar wing (1240 kg/m³, 10 mm chord, 200 µm): the pair weighs
+    // 2 × 1240 × 0.010 × 0.010 × 200e-6 kg = 49.6 mg more.
+    let weight = |v: &serde_json::Value| v["results"][0]["pair_weight_g"].as_f64().unwrap();
+    let added_g = weight(&long) - weight(&short);
+    assert!(
+        (added_g - 0.0496).abs() < 1e-9,
+        "{added_g} g: {short} {long}"
+    );
 }
 
 /// Piped, `piezowing sensitivity` draws no progress bar (it is for a terminal): standard

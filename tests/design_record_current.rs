@@ -5,8 +5,8 @@
 
 mod common;
 
-use piezowing_replication::context::Inputs;
-use piezowing_replication::design::record::{committed, Committed};
+use piezowing_core::context::Inputs;
+use piezowing_core::design::record::{committed, Committed};
 
 #[test]
 fn the_committed_design_record_is_of_the_current_inputs() {

@@ -1,7 +1,7 @@
 //! The parameter files embedded in the binary (an installed `piezowing` runs anywhere) are the
 //! committed ones in `data/params/`.
 
-use piezowing_replication::inputs::source::EMBEDDED;
+use piezowing_core::inputs::source::EMBEDDED;
 
 #[test]
 fn embedded_files_equal_the_data_folder() {

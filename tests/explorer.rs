@@ -1,6 +1,8 @@
-//! The book's explorer (crate `src/explorer`), natively: what it computes for an operating
-//! point is what the `piezowing` commands it prints compute, bit for bit; its data survive the
-//! trip through JSON exactly; a bad input is a message, never a panic, also across the
+//! The book's explorer (the core's `api::explore`, and the crate `src/explorer` that exports
+//! it), natively: what it computes for an operating point is what the `piezowing` commands it
+//! prints compute, bit for bit, for every control (the wing's geometry, the PZT's d31, the
+//! model form, the aerodynamic configuration, the lift curves); its data survive the trip
+//! through JSON exactly; a bad input is an input error, never a panic, also across the
 //! module's exports. (The same module compiled to WebAssembly is driven in Chromium by
 //! `make book-check`, scripts/explorer-check.py.)
 
@@ -10,12 +12,13 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use serde_json::{json, Value};
 
-use piezowing_explorer::explore::Panel;
 use piezowing_explorer::ffi::{
     piezowing_alloc, piezowing_explore, piezowing_free, piezowing_load, piezowing_reply_len,
     piezowing_reply_ptr,
 };
-use piezowing_explorer::{explore, read_data, ExplorerData, Inputs};
+use piezowing_explorer::{explore, read_data, ExploreRequest as Inputs, ExplorerData, Panel};
+use piezowing_model::error::ErrorKind;
+use piezowing_model::structure::beam::Actuation;
 use piezowing_replication::figures::explorer_data;
 
 fn data() -> ExplorerData {
@@ -25,15 +28,24 @@ fn data() -> ExplorerData {
 /// The inputs of a configuration at its own values, at `voltage_v`.
 fn start(data: &ExplorerData, name: &str, voltage_v: f64) -> Inputs {
     let c = data.configuration(name).unwrap();
+    let Actuation::D31 { d31_m_v } = c.beam.piezo.actuation else {
+        panic!("{name} is actuated by d31")
+    };
     Inputs {
         configuration: name.into(),
         voltage_v: Some(voltage_v),
         drive_hz: Some(c.drive_hz),
         piezo_length_m: Some(c.beam.piezo.layer.length_m),
+        piezo_thickness_m: Some(c.beam.piezo.layer.thickness_m),
+        d31_m_v: Some(d31_m_v),
         substrate_thickness_m: Some(c.beam.substrate.thickness_m),
+        wing_length_m: Some(c.beam.substrate.length_m),
+        chord_m: Some(c.beam.substrate.width_m),
         damping_ratio: Some(c.damping.ratio),
         theta_a_deg: Some(c.aero.theta_a_deg),
         flight_speed_m_s: Some(c.aero.flight_speed_m_s),
+        aero_variant: None,
+        form: None,
     }
 }
 
@@ -94,7 +106,19 @@ fn the_explorer_computes_what_its_commands_compute() {
     flight.damping_ratio = Some(0.05);
     flight.theta_a_deg = Some(-3.0);
     flight.flight_speed_m_s = Some(4.5);
-    points.extend([jump, resonance, wing, flight]);
+    // The wing's size and the PZT: thickness, d31, length and chord; the weight follows.
+    let mut patch = start(&data, "consistent", 90.0);
+    patch.piezo_thickness_m = Some(150e-6);
+    patch.d31_m_v = Some(-250e-12);
+    let mut planform = start(&data, "paper", 90.0);
+    planform.wing_length_m = Some(0.05);
+    planform.chord_m = Some(0.012);
+    // The better forms, and another aerodynamic configuration.
+    let mut modes = start(&data, "consistent", 90.0);
+    modes.form = Some("modes:3".into());
+    let mut exact = start(&data, "consistent", 120.0);
+    exact.form = Some("exact".into());
+    points.extend([jump, resonance, wing, flight, patch, planform, modes, exact]);
     // Random requests (a fixed seed, so a failure is reproducible): every input the page sends,
     // drawn within the ranges a reader's controls reach.
     let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
@@ -112,6 +136,10 @@ fn the_explorer_computes_what_its_commands_compute() {
         r.damping_ratio = Some(uniform(0.01, 0.08));
         r.theta_a_deg = Some(uniform(-5.0, 10.0));
         r.flight_speed_m_s = Some(uniform(2.0, 10.0));
+        r.piezo_thickness_m = Some(uniform(120e-6, 300e-6));
+        r.d31_m_v = Some(uniform(-400e-12, -150e-12));
+        r.wing_length_m = Some(uniform(0.03, 0.05));
+        r.chord_m = Some(uniform(0.008, 0.014));
         points.push(r);
     }
     for inputs in &points {
@@ -159,6 +187,37 @@ fn the_explorer_computes_what_its_commands_compute() {
         }
         assert_same(&json!(a.point.validity), &row["validity"], &what);
         assert_eq!(a.pair_lift_n, 2.0 * a.point.lift_n);
+        if inputs.form.is_some() {
+            let Some(Panel::Ok(f)) = &e.model_form else {
+                panic!("{what}: {:?}", e.model_form)
+            };
+            assert_same(&json!(f), &structure["model_form"], &what);
+        }
+        // A point of each lift curve is the `aero` command at that speed or pitch.
+        let Panel::Ok(curves) = &e.curves else {
+            panic!("{what}: {:?}", e.curves)
+        };
+        let k = curves.speed.values.len() / 3;
+        // The aero command with its `--speed` (if any) replaced by the curve's value.
+        let mut words: Vec<String> = vec![];
+        let mut it = e.commands.aero.split(' ');
+        while let Some(w) = it.next() {
+            if w == "--speed" {
+                it.next();
+            } else {
+                words.push(w.to_string());
+            }
+        }
+        let at_speed = native(&format!(
+            "{} --speed {}",
+            words.join(" "),
+            curves.speed.values[k]
+        ));
+        assert_same(
+            &json!(curves.speed.points[k].lift_n),
+            &at_speed["results"][0]["lift_n"],
+            &format!("{what}: the speed curve at {}", curves.speed.values[k]),
+        );
         let response = native(&e.commands.frequency_response);
         let Panel::Ok(r) = &e.response else {
             panic!("{what}: {:?}", e.response)
@@ -225,7 +284,8 @@ fn the_data_survive_json_exactly() {
     let mut other = data.clone();
     other.schema_version += 1;
     let e = read_data(&serde_json::to_string(&other).unwrap()).unwrap_err();
-    assert!(e.contains("schema_version"), "{e}");
+    assert!(e.to_string().contains("schema_version"), "{e}");
+    assert_eq!(e.kind(), ErrorKind::Input);
 }
 
 #[test]
@@ -246,12 +306,22 @@ fn bad_inputs_are_messages_and_extreme_ones_do_not_panic() {
         ("--theta-a-deg", |i| i.theta_a_deg = Some(80.0)),
         ("--speed", |i| i.flight_speed_m_s = Some(0.0)),
         ("configuration", |i| i.configuration = "mine".into()),
+        ("structure.piezo.thickness", |i| {
+            i.piezo_thickness_m = Some(0.0)
+        }),
+        ("structure.piezo.actuation.d31", |i| i.d31_m_v = Some(1.0)),
+        ("structure.substrate.length", |i| {
+            i.wing_length_m = Some(-0.04)
+        }),
+        ("chord", |i| i.chord_m = None),
+        ("--model", |i| i.form = Some("fourier".into())),
     ];
     for (key, edit) in refused {
         let mut i = base.clone();
         edit(&mut i);
         let e = explore(&data, &i).unwrap_err();
-        assert!(e.contains(key), "{key}: {e}");
+        assert!(e.to_string().contains(key), "{key}: {e}");
+        assert_eq!(e.kind(), ErrorKind::Input, "{key}: {e}");
     }
     // Accepted by the rules, however odd: each is a result or a panel's message.
     let extreme: Vec<Edit> = vec![
@@ -305,12 +375,13 @@ fn the_exports_answer_in_json_and_refuse_garbage() {
     let (status, reply) = call(piezowing_explore, "{}");
     assert_eq!(status, 1);
     assert!(
-        reply["error"]
+        reply["error"]["message"]
             .as_str()
             .unwrap()
             .contains("no explorer data"),
         "{reply}"
     );
+    assert_eq!(reply["error"]["kind"], "input", "{reply}");
     let (status, reply) = call(piezowing_load, "not json");
     assert_eq!(status, 1, "{reply}");
     let (status, reply) = call(piezowing_load, &serde_json::to_string(&data).unwrap());
@@ -318,18 +389,15 @@ fn the_exports_answer_in_json_and_refuse_garbage() {
     let (status, reply) = call(piezowing_explore, "{\"configuration\": 3}");
     assert_eq!(status, 1);
     assert!(
-        reply["error"].as_str().unwrap().starts_with("inputs:"),
+        reply["error"]["message"]
+            .as_str()
+            .unwrap()
+            .starts_with("inputs"),
         "{reply}"
     );
+    assert_eq!(reply["error"]["kind"], "input", "{reply}");
     let inputs = start(&data, "paper", 90.0);
-    let text = json!({
-        "configuration": inputs.configuration,
-        "voltage_v": inputs.voltage_v, "drive_hz": inputs.drive_hz,
-        "piezo_length_m": inputs.piezo_length_m,
-        "substrate_thickness_m": inputs.substrate_thickness_m,
-        "damping_ratio": inputs.damping_ratio, "theta_a_deg": inputs.theta_a_deg,
-        "flight_speed_m_s": inputs.flight_speed_m_s,
-    });
+    let text = json!(inputs);
     let (status, reply) = call(piezowing_explore, &text.to_string());
     assert_eq!(status, 0, "{reply}");
     let direct = explore(&data, &inputs).unwrap();

@@ -11,14 +11,14 @@ mod common;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use common::{data_dir, stderr, Scratch};
+use piezowing_core::design::{load_bounds, Variable};
+use piezowing_core::inputs::case::load_case_file;
+use piezowing_core::inputs::source::SourceText;
+use piezowing_core::inputs::targets::PaperTargets;
+use piezowing_core::inputs::uncertainty::load_uncertainty;
+use piezowing_core::sensitivity::{merge_shards, read_shard, StudyInputs, StudySettings};
 use piezowing_model::choice::Choice;
 use piezowing_model::error::Error;
-use piezowing_replication::design::{load_bounds, Variable};
-use piezowing_replication::inputs::case::load_case_file;
-use piezowing_replication::inputs::source::SourceText;
-use piezowing_replication::inputs::targets::PaperTargets;
-use piezowing_replication::inputs::uncertainty::load_uncertainty;
-use piezowing_replication::sensitivity::{merge_shards, read_shard, StudyInputs, StudySettings};
 use proptest::prelude::*;
 
 fn text_of(name: &str) -> String {
@@ -214,7 +214,7 @@ fn a_damaged_shard_with_the_right_digest_is_refused_by_the_merge() {
         base_samples: 2,
         ..StudySettings::default()
     };
-    let digest = piezowing_replication::sensitivity::study::digest(&inputs, "paper", &settings);
+    let digest = piezowing_core::sensitivity::study::digest(&inputs, "paper", &settings);
     let dims = inputs.uncertainty.for_variant("paper").len();
     let total = 2 * (dims + 2);
     let settings_json = serde_json::to_string(&settings).unwrap();

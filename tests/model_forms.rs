@@ -4,11 +4,11 @@
 
 mod common;
 
-use piezowing_replication::api::structure::{structure, StructureRequest};
-use piezowing_replication::api::{Configuration, Inputs};
-use piezowing_replication::headline::beyond_values;
-use piezowing_replication::model_forms::ModelForm;
-use piezowing_replication::quantities::{Quantity, Volts};
+use piezowing_core::api::structure::{structure, StructureRequest};
+use piezowing_core::api::{Configuration, Inputs};
+use piezowing_core::headline::beyond_values;
+use piezowing_core::model_forms::ModelForm;
+use piezowing_core::quantities::{Quantity, Volts};
 
 fn answer(variant: &str, form: ModelForm) -> Vec<(f64, f64, bool)> {
     let request = StructureRequest {
@@ -90,11 +90,11 @@ fn model_exact_and_modes_agree_with_the_rows_of_beyond_csv() {
 /// structure answer's at the same voltage (the same form from rest at one frequency).
 #[test]
 fn the_exact_response_at_the_drive_is_the_structure_answer() {
-    use piezowing_replication::api::response::{response, ResponseRequest};
+    use piezowing_core::api::response::{response, ResponseRequest};
     let inputs = Inputs {
         config: Some(common::data_dir().join("wing.toml")),
-        overrides: piezowing_replication::inputs::overrides::Overrides::sets(&[
-            "drive.voltages=[90.0]".to_string(),
+        overrides: piezowing_core::inputs::overrides::Overrides::sets(&[
+            "drive.voltages=[90.0]".to_string()
         ]),
     };
     let form = ModelForm::Exact { links: 16 };
@@ -133,7 +133,7 @@ fn the_exact_response_at_the_drive_is_the_structure_answer() {
 /// `aero --model` flies the better form's tip: the same tips as `structure --model`.
 #[test]
 fn aero_flies_the_tip_of_the_model_form() {
-    use piezowing_replication::api::aero::{aero, AeroRequest};
+    use piezowing_core::api::aero::{aero, AeroRequest};
     let inputs = Inputs {
         config: Some(common::data_dir().join("wing.toml")),
         ..Default::default()

@@ -8,7 +8,7 @@ mod common;
 use std::process::Output;
 
 use common::{piezowing, run_in, Scratch};
-use piezowing_replication::inputs::flags::{FlagTarget, FLAGS};
+use piezowing_core::inputs::flags::{FlagTarget, FLAGS};
 use serde_json::Value;
 
 fn stderr(o: &Output) -> String {

@@ -6,11 +6,11 @@
 
 mod common;
 
+use piezowing_core::resolve::resolve_with_damping;
 use piezowing_replication::model::numerics::dopri5::ModalState;
 use piezowing_replication::model::structure::steady::{steady_result, Method};
 use piezowing_replication::model::validity::TIP_OVER_LENGTH_LIMIT;
 use piezowing_replication::model::ErrorKind;
-use piezowing_replication::resolve::resolve_with_damping;
 use proptest::prelude::*;
 use proptest::test_runner::{TestCaseError, TestRunner};
 

@@ -16,9 +16,9 @@ use std::path::{Path, PathBuf};
 use std::process::Output;
 
 use common::{piezowing, stderr, Scratch};
+use piezowing_core::inputs::case::load_case;
+use piezowing_core::inputs::source::SourceText;
 use piezowing_model::structure::model::DriveFrequency;
-use piezowing_replication::inputs::case::load_case;
-use piezowing_replication::inputs::source::SourceText;
 use proptest::prelude::*;
 
 /// The documented exit code of bad input, spelled out so that a change of it fails.

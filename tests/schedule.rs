@@ -5,9 +5,9 @@
 
 mod common;
 
+use piezowing_core::schedule::ORDER;
+use piezowing_core::schedule::{HeavyCell, Job};
 use piezowing_replication::figures::REGISTRY;
-use piezowing_replication::schedule::ORDER;
-use piezowing_replication::schedule::{HeavyCell, Job};
 
 /// Every heavy cell that the schedule knows.
 fn every_cell() -> Vec<HeavyCell> {

@@ -10,8 +10,9 @@ mod common;
 
 use std::path::Path;
 
-use piezowing_replication::sensitivity::study::prepare;
-use piezowing_replication::sensitivity::{is_current, read_sidecar, Sidecar, StudyInputs};
+use piezowing_core::sensitivity::study::prepare;
+use piezowing_core::sensitivity::StudyInputs;
+use piezowing_replication::sensitivity_files::{is_current, read_sidecar, Sidecar};
 
 fn sidecar() -> Sidecar {
     read_sidecar(&Path::new(env!("CARGO_MANIFEST_DIR")).join("data/sensitivity.toml")).unwrap()

@@ -9,17 +9,17 @@ mod common;
 
 use std::fmt::Write as _;
 
+use piezowing_core::context::{wing_aerodynamics, Context, CONFIGURATIONS};
+use piezowing_core::inputs::case::load_case;
+use piezowing_core::inputs::overrides::parse_table;
+use piezowing_core::resolve::resolve_variant;
 use piezowing_model::aero::options::AeroOptions;
 use piezowing_model::choice::Choice;
 use piezowing_model::structure::options::StructuralOptions;
-use piezowing_replication::context::{wing_aerodynamics, Context, CONFIGURATIONS};
 use piezowing_replication::figures::{self, Product};
-use piezowing_replication::inputs::case::load_case;
-use piezowing_replication::inputs::overrides::parse_table;
 use piezowing_replication::io::table::ColumnData;
 use piezowing_replication::report::assumptions::quantities;
 use piezowing_replication::report::{compute, configuration_mismatches};
-use piezowing_replication::resolve::resolve_variant;
 
 const SIG: usize = 6;
 
@@ -141,7 +141,7 @@ fn digest_snapshot() {
 /// Every headline value (as computed), and the option searches' winners are the file's
 /// `paper` configurations.
 /// One line per value: key, configuration, value, unit, kind and verdict.
-fn values_digest(values: &[piezowing_replication::headline::HeadlineValue]) -> String {
+fn values_digest(values: &[piezowing_core::headline::HeadlineValue]) -> String {
     let mut s = String::new();
     for v in values {
         // The verdict is pinned with the number: a change of a limit or a check shows here.
@@ -170,7 +170,7 @@ fn beyond_snapshot() {
     let ctx = common::context();
     let values: Vec<_> = ["paper", "consistent"]
         .iter()
-        .flat_map(|name| piezowing_replication::headline::beyond_values(&ctx, name).unwrap())
+        .flat_map(|name| piezowing_core::headline::beyond_values(&ctx, name).unwrap())
         .collect();
     assert!(values.len() > 20, "{}", values.len());
     settings().bind(|| insta::assert_snapshot!("beyond", values_digest(&values)));

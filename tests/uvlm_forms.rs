@@ -6,8 +6,8 @@
 
 mod common;
 
+use piezowing_core::uvlm::{exact_pair, flexible_pair, modes_pair};
 use piezowing_replication::model::aero::uvlm::UvlmSettings;
-use piezowing_replication::uvlm::{exact_pair, flexible_pair, modes_pair};
 
 #[test]
 fn every_structural_form_drives_the_lattice_with_its_verdict() {

@@ -14,9 +14,9 @@ mod common;
 
 use std::sync::OnceLock;
 
-use piezowing_replication::context::Context;
-use piezowing_replication::headline::ValueKind;
-use piezowing_replication::quantities::Quantity;
+use piezowing_core::context::Context;
+use piezowing_core::headline::ValueKind;
+use piezowing_core::quantities::Quantity;
 use piezowing_replication::report::{compute, Report};
 
 /// The report, computed once for all tests of this file.

@@ -7,15 +7,15 @@
 
 mod common;
 
-use piezowing_replication::api::aero::{aero, AeroRequest, Kinematics};
-use piezowing_replication::api::map::{map, MapQuestion};
-use piezowing_replication::api::structure::{structure, StructureRequest};
-use piezowing_replication::api::{Configuration, Inputs};
-use piezowing_replication::inputs::flags::file_override;
-use piezowing_replication::inputs::overrides::Overrides;
-use piezowing_replication::map::MapRequest;
+use piezowing_core::api::aero::{aero, AeroRequest, Kinematics};
+use piezowing_core::api::map::{map, MapQuestion};
+use piezowing_core::api::structure::{structure, StructureRequest};
+use piezowing_core::api::{Configuration, Inputs};
+use piezowing_core::inputs::flags::file_override;
+use piezowing_core::inputs::overrides::Overrides;
+use piezowing_core::map::MapRequest;
+use piezowing_core::model_forms::ModelForm;
 use piezowing_replication::model::validity::Validity;
-use piezowing_replication::model_forms::ModelForm;
 
 /// The checkout's wing file with flags (`--voltage`, `--frequency-hz`, `--speed`, ...).
 fn inputs(flags: &[(&'static str, f64)]) -> Inputs {

@@ -2,6 +2,7 @@
 
 mod common;
 
+use piezowing_core::resolve::resolve_variant;
 use piezowing_model::numerics::dopri5::ModalState;
 use piezowing_model::numerics::periodic::{cycle_measures, time_history, tolerances};
 use piezowing_model::structure::galerkin::galerkin_coefficients;
@@ -15,7 +16,6 @@ use piezowing_model::validity::{MMS_DETUNING_LIMIT, MMS_NONLINEAR_SHIFT_LIMIT};
 use piezowing_replication::report::verification::{
     uniform_alphas, unit_beam, LITERATURE_ALPHA1, LITERATURE_ALPHA2,
 };
-use piezowing_replication::resolve::resolve_variant;
 
 /// Uniform cantilever, first mode, mass-normalised (∫φ² = 1, l = EI = m = 1): the cubic
 /// curvature coefficient α1 = 2∫φ'²φ''² ≈ 40.44 and the inertia coefficient

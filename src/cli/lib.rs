@@ -11,10 +11,10 @@ use std::io::Write;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
-use piezowing_replication::context::{Context, Inputs};
+use piezowing_core::context::{Context, Inputs};
+use piezowing_core::files::atomic::{abandon_temporaries, check_output_folder};
+use piezowing_core::inputs::source::{project_root, DataSource};
 use piezowing_replication::figures;
-use piezowing_replication::inputs::source::{project_root, DataSource};
-use piezowing_replication::io::atomic::{abandon_temporaries, check_output_folder};
 use piezowing_replication::model::error::{Error, Result};
 
 /// The version and the commit the binary was built from (`build.rs`).
@@ -27,13 +27,11 @@ pub const VERSION: &str = concat!(
 
 /// Name this program in every JSON document (call first thing in a `main`).
 pub fn name_program() {
-    piezowing_replication::api::document::set_program(
-        piezowing_replication::api::document::Program {
-            name: "piezowing",
-            version: env!("CARGO_PKG_VERSION"),
-            commit: env!("PIEZOWING_COMMIT"),
-        },
-    );
+    piezowing_core::api::document::set_program(piezowing_core::api::document::Program {
+        name: "piezowing",
+        version: env!("CARGO_PKG_VERSION"),
+        commit: env!("PIEZOWING_COMMIT"),
+    });
 }
 
 static DOCUMENT_EMITTED: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);

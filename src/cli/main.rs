@@ -8,7 +8,7 @@ use std::process::ExitCode;
 
 use clap::{Args, Parser, Subcommand};
 
-use piezowing_replication::api::document::{to_json, ErrorDocument};
+use piezowing_core::api::document::{to_json, ErrorDocument};
 use piezowing_replication::model::structure::options::AmplitudeSource;
 
 #[derive(Parser, Debug)]

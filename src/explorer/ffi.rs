@@ -3,17 +3,19 @@
 //! 1. `piezowing_alloc(len)` reserves `len` bytes; the page writes UTF-8 JSON there;
 //! 2. `piezowing_load(ptr, len)` reads the explorer's data once, `piezowing_explore(ptr, len)`
 //!    computes one redraw from the inputs; each returns 0 on success and 1 on an error;
-//! 3. the reply, JSON `{"ok": …}` or `{"error": "…"}`, is at `piezowing_reply_ptr()`, of
+//! 3. the reply, JSON `{"ok": …}` or `{"error": {"kind", "message", "key"}}`, is at
+//!    `piezowing_reply_ptr()`, of
 //!    `piezowing_reply_len()` bytes, until the next call;
 //! 4. `piezowing_free(ptr, len)` returns the input's bytes.
 //!
-//! Every failure of the input or the model is a reply, not a panic: the inputs are checked by
-//! the command line's rules before the model runs, and the model returns its errors as values.
+//! Every failure of the input or the model is a reply, not a panic: the core checks the inputs
+//! by the command line's rules before the model runs, and returns its errors as values.
 
 use std::cell::RefCell;
 
-use crate::schema::ExplorerData;
-use crate::{explore_json, read_data, Reply};
+use piezowing_model::error::{Error, Result};
+
+use crate::{explore_json, read_data, ExplorerData, Reply};
 
 thread_local! {
     static DATA: RefCell<Option<ExplorerData>> = const { RefCell::new(None) };
@@ -28,12 +30,17 @@ fn set_reply(text: String) {
 ///
 /// # Safety
 /// `ptr` must point to `len` initialised bytes (from [`piezowing_alloc`]).
-unsafe fn text<'a>(ptr: *const u8, len: usize) -> Result<&'a str, String> {
+unsafe fn text<'a>(ptr: *const u8, len: usize) -> Result<&'a str> {
     if ptr.is_null() {
-        return Err("no input (null pointer)".into());
+        return Err(Error::invalid(
+            "input",
+            "(null pointer)",
+            "must be UTF-8 JSON",
+        ));
     }
     let bytes = unsafe { std::slice::from_raw_parts(ptr, len) };
-    std::str::from_utf8(bytes).map_err(|e| format!("input is not UTF-8: {e}"))
+    std::str::from_utf8(bytes)
+        .map_err(|e| Error::invalid("input", "(bytes)", format!("is not UTF-8: {e}")))
 }
 
 /// Reserve `len` bytes for an input; the page frees them with [`piezowing_free`].
@@ -71,7 +78,7 @@ pub unsafe extern "C" fn piezowing_load(ptr: *const u8, len: usize) -> u32 {
             0
         }
         Err(e) => {
-            set_reply(Reply::<()>::Error(e).to_json());
+            set_reply(Reply::<()>::of(Err(e)).to_json());
             1
         }
     }
@@ -86,9 +93,13 @@ pub unsafe extern "C" fn piezowing_explore(ptr: *const u8, len: usize) -> u32 {
     let reply = match unsafe { text(ptr, len) } {
         Ok(inputs) => DATA.with(|d| match d.borrow().as_ref() {
             Some(data) => explore_json(data, inputs),
-            None => Reply::Error("no explorer data loaded (call piezowing_load first)".into()),
+            None => Reply::of(Err(Error::invalid(
+                "explorer data",
+                "(none)",
+                "no explorer data loaded (call piezowing_load first)",
+            ))),
         }),
-        Err(e) => Reply::Error(e),
+        Err(e) => Reply::of(Err(e)),
     };
     let failed = matches!(reply, Reply::Error(_));
     set_reply(reply.to_json());

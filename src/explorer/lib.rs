@@ -1,71 +1,75 @@
 //! # piezowing-explorer
 //!
-//! The model of `piezowing-model` behind a small JSON interface, for the book's chapter
-//! "Explore the wing": compiled to WebAssembly (`wasm32-unknown-unknown`), it recomputes the
-//! steady response, the lift and thrust and the frequency response on every change of the
-//! page's inputs, with the same functions the `piezowing` command line calls natively.
+//! The book's chapter "Explore the wing" as a face of the light core: compiled to WebAssembly
+//! (`wasm32-unknown-unknown`), it parses the page's request, asks the core's
+//! [`explore`](piezowing_core::api::explore::explore) — the questions the `piezowing` command
+//! lines ask, through the same functions — and serialises the typed answer. It computes
+//! nothing itself, and an error keeps its kind (input, model, output), as the command line's
+//! JSON error document has it.
 //!
 //! | module | what |
 //! |---|---|
-//! | [`schema`] | what the explorer starts from: the resolved configurations, written by the pipeline |
-//! | [`inputs`] | the reader's inputs, checked by the command line's rules |
-//! | [`explore`] | one redraw: structure, aerodynamics, frequency response |
-//! | [`command`] | the `piezowing` command lines that reproduce the numbers |
 //! | [`ffi`] | the module's exports: bytes in, JSON out, never a panic across the boundary |
 
-pub mod command;
-pub mod explore;
 pub mod ffi;
-pub mod inputs;
-pub mod schema;
 
 use serde::Serialize;
 
-pub use explore::{explore, Explored};
-pub use inputs::Inputs;
-pub use schema::ExplorerData;
+use piezowing_core::api::document::ErrorBody;
+use piezowing_core::api::explore::schema::SCHEMA_VERSION;
+use piezowing_model::error::{Error, Result};
 
-/// A reply of the module: `{"ok": …}` or `{"error": "message"}`.
+pub use piezowing_core::api::explore::{explore, ExploreRequest, Explored, ExplorerData, Panel};
+
+/// A reply of the module: `{"ok": …}`, or `{"error": {"kind", "message", "key"}}`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reply<T> {
     Ok(T),
-    Error(String),
+    Error(ErrorBody),
 }
 
 impl<T: Serialize> Reply<T> {
+    /// The reply of a result.
+    pub fn of(result: Result<T>) -> Self {
+        match result {
+            Ok(t) => Reply::Ok(t),
+            Err(e) => Reply::Error(ErrorBody::of(&e)),
+        }
+    }
+
     /// The reply as JSON text.
     pub fn to_json(&self) -> String {
         serde_json::to_string(self).unwrap_or_else(|e| {
-            serde_json::to_string(&Reply::<()>::Error(format!(
-                "the reply cannot be written as JSON: {e}"
-            )))
-            .unwrap_or_default()
+            Reply::<()>::of(Err(Error::Write {
+                path: "the explorer's reply".into(),
+                message: format!("cannot be written as JSON: {e}"),
+            }))
+            .to_json()
         })
     }
 }
 
-/// Read the explorer's data (the JSON of `configurations.js`), refusing another schema version.
-pub fn read_data(json: &str) -> Result<ExplorerData, String> {
-    let data: ExplorerData =
-        serde_json::from_str(json).map_err(|e| format!("explorer data: {e}"))?;
-    if data.schema_version != schema::SCHEMA_VERSION {
-        return Err(format!(
-            "explorer data: schema_version {} (this module reads {})",
+/// Read the explorer's data (the JSON of `configurations.js`), refusing another schema
+/// version.
+pub fn read_data(json: &str) -> Result<ExplorerData> {
+    let data: ExplorerData = serde_json::from_str(json)
+        .map_err(|e| Error::invalid("explorer data", "(JSON)", e.to_string()))?;
+    if data.schema_version != SCHEMA_VERSION {
+        return Err(Error::invalid(
+            "explorer data: schema_version",
             data.schema_version,
-            schema::SCHEMA_VERSION
+            format!("this module reads {SCHEMA_VERSION}"),
         ));
     }
     Ok(data)
 }
 
-/// One redraw from the inputs' JSON text.
-pub fn explore_json(data: &ExplorerData, inputs_json: &str) -> Reply<Explored> {
-    match serde_json::from_str::<Inputs>(inputs_json) {
-        Ok(inputs) => match explore(data, &inputs) {
-            Ok(e) => Reply::Ok(e),
-            Err(e) => Reply::Error(e),
-        },
-        Err(e) => Reply::Error(format!("inputs: {e}")),
-    }
+/// One redraw from the request's JSON text.
+pub fn explore_json(data: &ExplorerData, request_json: &str) -> Reply<Explored> {
+    Reply::of(
+        serde_json::from_str::<ExploreRequest>(request_json)
+            .map_err(|e| Error::invalid("inputs", "(JSON)", e.to_string()))
+            .and_then(|request| explore(data, &request)),
+    )
 }

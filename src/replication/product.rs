@@ -7,9 +7,9 @@ use std::path::Path;
 
 use piezowing_model::error::Result;
 
-use crate::io::atomic::{stage_bytes, Staged};
 use crate::io::plot::{stage_render, Chart};
 use crate::io::table::{stage_csv, Table};
+use piezowing_core::files::atomic::{stage_bytes, Staged};
 
 /// One figure: its data (`data/NAME.csv`) and its chart (`figures/NAME.svg`, `.png`).
 #[derive(Debug, Clone)]

@@ -6,10 +6,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-use piezowing_replication::context::{Context, Inputs};
-use piezowing_replication::inputs::case::{load_case, Case};
-use piezowing_replication::inputs::source::DataSource;
-use piezowing_replication::inputs::targets::PaperTargets;
+use piezowing_core::context::{Context, Inputs};
+use piezowing_core::inputs::case::{load_case, Case};
+use piezowing_core::inputs::source::DataSource;
+use piezowing_core::inputs::targets::PaperTargets;
 
 /// The checkout's `data/params/`.
 pub fn data_dir() -> PathBuf {

@@ -101,7 +101,7 @@
     const {instance} = await WebAssembly.instantiate(bytes, {});
     wasm = instance.exports;
     const reply = call('piezowing_load', JSON.stringify(DATA));
-    if ('error' in reply) throw new Error(reply.error);
+    if ('error' in reply) throw new Error(reply.error.message);
   }
 
   // Write `text` into the module's memory, call `name` on it, read the JSON reply.
@@ -128,8 +128,16 @@
      start: c => c.drive_hz},
     {key: 'piezo_length_m', label: 'Piezo length', unit: 'mm', shift: 3, slider: sliders.piezo_length_mm,
      start: c => c.beam.piezo.layer.length_m},
+    {key: 'piezo_thickness_m', label: 'Piezo thickness', unit: '\u00b5m', shift: 6,
+     slider: sliders.piezo_thickness_um, start: c => c.beam.piezo.layer.thickness_m},
+    {key: 'd31_m_v', label: 'Piezo d31', unit: 'pm/V', shift: 12, slider: sliders.d31_pm_v,
+     start: c => c.beam.piezo.actuation.d31_m_v},
     {key: 'substrate_thickness_m', label: 'Substrate thickness', unit: '\u00b5m', shift: 6,
      slider: sliders.substrate_thickness_um, start: c => c.beam.substrate.thickness_m},
+    {key: 'wing_length_m', label: 'Wing length l', unit: 'mm', shift: 3, slider: sliders.wing_length_mm,
+     start: c => c.beam.substrate.length_m},
+    {key: 'chord_m', label: 'Chord c', unit: 'mm', shift: 3, slider: sliders.chord_mm,
+     start: c => c.beam.substrate.width_m},
     {key: 'damping_ratio', label: 'Damping ratio \u03b6', unit: '', shift: 0, slider: sliders.damping_ratio,
      start: c => c.damping.ratio},
     {key: 'theta_a_deg', label: 'Flapping-axis pitch \u03b8a', unit: 'deg', shift: 0, slider: sliders.theta_a_deg,
@@ -139,7 +147,10 @@
   ];
 
   const configurationOf = name => DATA.configurations.find(c => c.name === name);
-  const state = {configuration: DATA.configurations[0].name, values: {}};
+  const state = {configuration: DATA.configurations[0].name, values: {}, form: 'single'};
+  // The model forms a reader may add beside the single mode (the command line's --model).
+  const FORMS = [['single', 'single mode only'], ['modes:3', 'N modes (3)'], ['modes:5', 'N modes (5)'],
+    ['exact', 'the geometrically exact wing']];
   const boxes = {};
 
   // The value shown for SI value `x` (shown unit, 6 significant digits).
@@ -158,7 +169,33 @@
   }
 
   function inputs() {
-    return Object.assign({configuration: state.configuration}, state.values);
+    return Object.assign({configuration: state.configuration}, state.values,
+      {aero_variant: null, form: state.form === 'single' ? null : state.form});
+  }
+
+  // The permalink: the inputs in the address's fragment, so a copied address opens the same
+  // point (each value the shortest decimal of its double, so it reads back exactly).
+  function writeLink() {
+    const q = new URLSearchParams({configuration: state.configuration, form: state.form});
+    for (const control of CONTROLS) {
+      const x = state.values[control.key];
+      if (x !== null && x !== undefined) q.set(control.key, String(x));
+    }
+    history.replaceState(null, '', '#explore?' + q.toString());
+  }
+
+  function readLink() {
+    const m = /^#explore\?(.*)$/.exec(location.hash);
+    if (!m) return;
+    const q = new URLSearchParams(m[1]);
+    if (q.has('configuration') && configurationOf(q.get('configuration'))) state.configuration = q.get('configuration');
+    startValues(state.configuration);
+    if (q.has('form') && FORMS.some(([f]) => f === q.get('form'))) state.form = q.get('form');
+    for (const control of CONTROLS) {
+      if (!q.has(control.key)) continue;
+      const x = Number(q.get(control.key));
+      if (Number.isFinite(x)) setControl(control, x);
+    }
   }
 
   let scheduled = false;
@@ -233,7 +270,19 @@
     }
     const reset = el('button', {type: 'button', class: 'pw-reset', text: 'Back to the configuration\u2019s values',
       onclick: () => { startValues(state.configuration); changed(); }});
-    return el('div', {class: 'pw-controls'}, [configurationBox, grid, reset]);
+    // A better model form takes longer than a redraw: it is computed on the button only.
+    const form = el('select', {class: 'pw-form', 'aria-label': 'Model form'},
+      FORMS.map(([f, text]) => el('option', {value: f, text, selected: f === state.form})));
+    boxes.form = form;
+    const compute = el('button', {type: 'button', class: 'pw-compute', text: 'Compute',
+      onclick: () => { state.form = form.value; changed(); }});
+    const formBox = el('div', {class: 'pw-form-box'}, [el('label', {text: 'Model form beside the single mode: '}), form, compute]);
+    const exportButton = el('button', {type: 'button', class: 'pw-export', text: 'Export this point (JSON)',
+      onclick: () => exportPoint()});
+    const link = el('button', {type: 'button', class: 'pw-link', text: 'Copy the permalink',
+      onclick: () => copyText(location.href, link)});
+    return el('div', {class: 'pw-controls'}, [configurationBox, grid, formBox,
+      el('div', {class: 'pw-actions'}, [reset, exportButton, link])]);
   }
 
   function showFileValues() {
@@ -266,6 +315,10 @@
     root.appendChild(parts.messages);
     root.appendChild(el('figure', {class: 'pw-chart'}, [parts.canvas, parts.legend]));
     root.appendChild(el('div', {class: 'pw-panels'}, [parts.structure, parts.aero]));
+    parts.curves = el('canvas', {class: 'pw-canvas', role: 'img',
+      'aria-label': 'Lift of the pair against the flight speed and against the flapping-axis pitch'});
+    parts.curvesLegend = el('figcaption', {class: 'pw-legend'});
+    root.appendChild(el('figure', {class: 'pw-chart'}, [parts.curves, parts.curvesLegend]));
     root.appendChild(parts.checks);
     root.appendChild(parts.commands);
     root.appendChild(parts.status);
@@ -311,7 +364,7 @@
     parts.structure.textContent = '';
     parts.structure.appendChild(table);
     if ('error' in s) {
-      body.appendChild(row('Steady response', el('span', {class: 'pw-fail', text: s.error})));
+      body.appendChild(row('Steady response', el('span', {class: 'pw-fail', text: s.error.message})));
       return;
     }
     const r = s.ok;
@@ -331,6 +384,16 @@
     body.appendChild(row('Flapping angle, chord to the tip', num('structure.flapping_angle_chord_deg', r.flapping_angle_chord_deg, 1, 4, '\u00b0'),
       c.options.flapping_angle === 'chord_angle' ? 'this configuration\u2019s reading (the inextensible wing)' : 'the inextensible wing\u2019s true tip'));
     body.appendChild(row('Largest slope of the wing', num('structure.tip_slope', r.tip_slope, 1, 4, ''), 'a \u00b7 max|\u03c6\u2032|'));
+    const f = reply.model_form;
+    if (f && 'error' in f) {
+      body.appendChild(row('Better model form', el('span', {class: 'pw-fail', text: f.error.message})));
+    } else if (f) {
+      const better = f.ok.results[0];
+      body.appendChild(row(`Tip amplitude, --model ${f.ok.form}`, el('span', {}, [
+        el('span', {class: better.validity.ok ? 'pw-ok' : 'pw-fail', text: better.validity.ok ? '\u2713 ' : '\u2717 '}),
+        el('span', {text: trimmedFixed(better.tip_amplitude_m * 1e3, 4) + '\u2009mm'})]),
+        'the better form at the same voltage, with its convergence verdict; the lift flies on its tip'));
+    }
   }
 
   function drawAero(reply) {
@@ -340,7 +403,7 @@
     const caption = el('caption', {}, ['Aerodynamics ', 'error' in a ? null : verdict('aero.validity.ok', a.ok.validity.ok)]);
     parts.aero.appendChild(el('table', {class: 'pw-table'}, [caption, body]));
     if ('error' in a) {
-      body.appendChild(row('Lift and thrust', el('span', {class: 'pw-fail', text: a.error})));
+      body.appendChild(row('Lift and thrust', el('span', {class: 'pw-fail', text: a.error.message})));
       return;
     }
     const r = a.ok;
@@ -470,7 +533,7 @@
     parts.legend.textContent = '';
     if ('error' in r) {
       g.fillStyle = fg;
-      g.fillText(`No frequency response: ${r.error}`, 10, 24);
+      g.fillText(`No frequency response: ${r.error.message}`, 10, 24);
       canvas.dataset.drawn = '';
       return;
     }
@@ -574,6 +637,82 @@
     parts.legend.appendChild(el('span', {class: 'pw-key'}, [`Eq. (13) at ${resp.voltage_v} V, ${resp.points} frequencies from ${resp.from_hz} to ${resp.to_hz} Hz; the dotted line is the drive.`]));
   }
 
+  // ------------------------------------------------------------------ the lift curves
+
+  // Two panels side by side: the pair's lift (g) against the flight speed at the set θa, and
+  // against θa at the set speed, at the operating tip; a point whose checks fail is hollow.
+  function drawCurves(reply, layout) {
+    const canvas = parts.curves;
+    const width = layout.width;
+    const height = 240;
+    const ratio = window.devicePixelRatio || 1;
+    canvas.width = Math.round(width * ratio);
+    canvas.height = Math.round(height * ratio);
+    canvas.style.width = `${width}px`;
+    canvas.style.height = `${height}px`;
+    const g = canvas.getContext('2d');
+    g.setTransform(ratio, 0, 0, ratio, 0, 0);
+    g.clearRect(0, 0, width, height);
+    g.font = `12px ${layout.font}`;
+    g.fillStyle = layout.fg;
+    parts.curvesLegend.textContent = '';
+    const c = reply.curves;
+    if ('error' in c) {
+      g.fillText(`No lift curves: ${c.error.message}`, 10, 24);
+      return;
+    }
+    const panels = [[c.ok.speed, 'flight speed U (m/s)', reply.request.flight_speed_m_s],
+      [c.ok.theta_a, 'flapping-axis pitch \u03b8a (deg)', reply.request.theta_a_deg]];
+    const w = width / 2;
+    panels.forEach(([curve, label, at], k) => {
+      const pad = {left: 48 + k * w, right: 12, top: 12, bottom: 36};
+      const lifts = curve.points.map(p => 2 * p.lift_g);
+      let lo = Math.min(0, ...lifts), hi = Math.max(...lifts);
+      if (!(hi > lo)) hi = lo + 1;
+      const x0 = curve.values[0], x1 = curve.values[curve.values.length - 1];
+      const X = x => pad.left + (x - x0) / (x1 - x0) * (w - 60);
+      const Y = y => height - pad.bottom - (y - lo) / (hi - lo) * (height - pad.top - pad.bottom);
+      g.strokeStyle = layout.fg; g.lineWidth = 1; g.setLineDash([]);
+      g.strokeRect(pad.left, pad.top, w - 60, height - pad.top - pad.bottom);
+      g.textAlign = 'center'; g.textBaseline = 'top';
+      for (const t of ticks(x0, x1, 4)) g.fillText(String(t), X(t), height - pad.bottom + 4);
+      g.fillText(label, pad.left + (w - 60) / 2, height - 16);
+      g.textAlign = 'right'; g.textBaseline = 'middle';
+      for (const t of ticks(lo, hi, 4)) g.fillText(String(t), pad.left - 4, Y(t));
+      g.strokeStyle = COLORS.stable; g.lineWidth = 2;
+      g.beginPath();
+      curve.values.forEach((x, i) => (i ? g.lineTo(X(x), Y(lifts[i])) : g.moveTo(X(x), Y(lifts[i]))));
+      g.stroke();
+      curve.points.forEach((p, i) => {
+        if (p.validity.ok) return;
+        g.strokeStyle = COLORS.unstable; g.lineWidth = 1;
+        g.beginPath(); g.arc(X(curve.values[i]), Y(lifts[i]), 2.5, 0, 2 * Math.PI); g.stroke();
+      });
+      if (at >= x0 && at <= x1 && 'ok' in reply.aero) {
+        g.fillStyle = COLORS.operating;
+        g.beginPath(); g.arc(X(at), Y(reply.aero.ok.pair_lift_g), 5, 0, 2 * Math.PI); g.fill();
+        g.fillStyle = layout.fg;
+      }
+    });
+    parts.curvesLegend.appendChild(el('span', {class: 'pw-key'}, [
+      `Lift of the pair (g), twice the reported, at the operating tip; ${c.ok.speed.points.length} points each; `
+      + 'a red ring marks a point whose checks fail; the orange dot is the point above.']));
+  }
+
+  // The current point as a file: the request, the command lines that reproduce it and every
+  // result the module gave (the command line's JSON rows), as one JSON document.
+  function exportPoint() {
+    if (!lastReply || !('ok' in lastReply)) return;
+    const r = lastReply.ok;
+    const doc = {request: r.request, commands: r.commands, model: r.model, structure: r.structure,
+      model_form: r.model_form, aero: r.aero, curves: r.curves, warnings: r.warnings};
+    const blob = new Blob([JSON.stringify(doc, null, 2) + '\n'], {type: 'application/json'});
+    const a = el('a', {href: URL.createObjectURL(blob), download: `piezowing-${r.configuration}-${r.voltage_v}V.json`});
+    document.body.appendChild(a);
+    a.click();
+    a.remove();
+  }
+
   // ------------------------------------------------------------------ one redraw
 
   function redraw() {
@@ -598,7 +737,7 @@
     // On a refused input the last results stay, dimmed: they belong to the last valid inputs.
     root.classList.toggle('pw-stale', 'error' in reply);
     if ('error' in reply) {
-      message('error', `${reply.error} (the results below are those of the last valid inputs)`);
+      message('error', `${reply.error.message} (the results below are those of the last valid inputs)`);
       root.dataset.state = 'error';
     } else {
       const r = reply.ok;
@@ -608,6 +747,8 @@
       drawAero(r);
       drawChecks(r);
       drawCommands(r);
+      drawCurves(r, layout);
+      writeLink();
       root.dataset.state = 'ok';
     }
     const finished = performance.now();
@@ -633,6 +774,8 @@
   }
   buildLayout();
   startValues(state.configuration);
+  readLink();
+  boxes.form.value = state.form;
   let width = root.clientWidth;
   window.addEventListener('resize', () => {
     if (root.clientWidth !== width && lastReply && 'ok' in lastReply) { width = root.clientWidth; drawChart(lastReply.ok, measure()); }

@@ -2,9 +2,9 @@
 //! solution (each voltage, or one) or on explicit kinematics, with the validity of the
 //! structure and of the aerodynamics.
 
-use piezowing_replication::api::aero::{aero, AeroAnswer, AeroRequest, Kinematics};
+use piezowing_core::api::aero::{aero, AeroAnswer, AeroRequest, Kinematics};
+use piezowing_core::model_forms::ModelForm;
 use piezowing_replication::model::error::Result;
-use piezowing_replication::model_forms::ModelForm;
 
 use super::answer::{answer, validity_lines};
 use super::request::{configuration, inputs};

@@ -4,8 +4,8 @@
 use serde::Serialize;
 
 use piezowing::emit;
-use piezowing_replication::api::document::{document, to_json};
-use piezowing_replication::api::Provenance;
+use piezowing_core::api::document::{document, to_json};
+use piezowing_core::api::Provenance;
 use piezowing_replication::model::error::Result;
 use piezowing_replication::model::validity::Validity;
 

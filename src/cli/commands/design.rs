@@ -5,10 +5,10 @@
 
 use std::path::PathBuf;
 
-use piezowing_replication::api::design::{design, DesignAnswer, DesignQuestion};
-use piezowing_replication::api::document::{document, to_json, ErrorBody};
-use piezowing_replication::api::enforce_parts;
-use piezowing_replication::design::DesignOutcome;
+use piezowing_core::api::design::{design, DesignAnswer, DesignQuestion};
+use piezowing_core::api::document::{document, to_json, ErrorBody};
+use piezowing_core::api::enforce_parts;
+use piezowing_core::design::DesignOutcome;
 use piezowing_replication::model::error::Result;
 
 use super::answer::answer;

@@ -5,9 +5,9 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use piezowing_replication::api::document::{document, to_json, ErrorBody};
-use piezowing_replication::api::wing_source;
-use piezowing_replication::context::Inputs;
+use piezowing_core::api::document::{document, to_json, ErrorBody};
+use piezowing_core::api::wing_source;
+use piezowing_core::context::Inputs;
 use piezowing_replication::figures::REGISTRY;
 use piezowing_replication::model::error::{Error, ErrorKind, Result};
 
@@ -74,7 +74,7 @@ pub fn run(
         piezowing_replication::figures::entry(name)?;
     }
     let out = piezowing::output_folder(out)?;
-    piezowing_replication::io::atomic::check_output_folder(&out)?;
+    piezowing_core::files::atomic::check_output_folder(&out)?;
     let request = request_inputs(input, &[]);
     let (source, wing) = wing_source(&request)?;
     let inputs = Inputs::load_wing(&source, &wing, &request.overrides, keep_damping)?;

@@ -4,9 +4,10 @@
 
 use std::path::PathBuf;
 
-use piezowing_replication::api::enforce_parts;
-use piezowing_replication::api::map::{map, MapAnswer, MapQuestion};
-use piezowing_replication::map::{progress_total, write_map, FieldNames, MapModel, MapRequest};
+use piezowing_core::api::enforce_parts;
+use piezowing_core::api::map::{map, MapAnswer, MapQuestion};
+use piezowing_core::map::{progress_total, FieldNames, MapModel, MapRequest};
+use piezowing_replication::map_files::write_map;
 use piezowing_replication::model::error::{Error, Result};
 
 use super::answer::answer;
@@ -64,7 +65,7 @@ pub fn run(json: bool, input: &InputArgs, config: &ConfigArgs, g: Grid) -> Resul
         request,
     };
     let out = piezowing::output_folder(g.out)?;
-    piezowing_replication::io::atomic::check_output_folder(&out)?;
+    piezowing_core::files::atomic::check_output_folder(&out)?;
     let bar = piezowing::progress::Progress::new(
         progress_total(&question.request),
         "map cells",

@@ -6,10 +6,10 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use piezowing_replication::api::keys::keys;
-use piezowing_replication::api::load;
-use piezowing_replication::inputs::source::EMBEDDED;
-use piezowing_replication::io::atomic::write_atomic;
+use piezowing_core::api::keys::keys;
+use piezowing_core::api::load;
+use piezowing_core::files::atomic::write_atomic;
+use piezowing_core::inputs::source::EMBEDDED;
 use piezowing_replication::model::error::{Error, Result};
 
 use super::answer::answer;

@@ -1,9 +1,9 @@
 //! A subcommand's arguments as the library's typed request: its inputs, its configuration,
 //! and the command line a record names.
 
-use piezowing_replication::api::{Configuration, Damping, Inputs};
-use piezowing_replication::inputs::flags::file_override;
-use piezowing_replication::inputs::overrides::Overrides;
+use piezowing_core::api::{Configuration, Damping, Inputs};
+use piezowing_core::inputs::flags::file_override;
+use piezowing_core::inputs::overrides::Overrides;
 
 use crate::{AmplitudeArgs, ConfigArgs, InputArgs};
 

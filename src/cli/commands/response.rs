@@ -1,9 +1,9 @@
 //! `piezowing frequency-response`: every multiple-scales branch with its stability over a
 //! range of drive frequencies, each point with its validity.
 
-use piezowing_replication::api::response::{response, ResponseAnswer, ResponseRequest};
+use piezowing_core::api::response::{response, ResponseAnswer, ResponseRequest};
+use piezowing_core::model_forms::ModelForm;
 use piezowing_replication::model::error::Result;
-use piezowing_replication::model_forms::ModelForm;
 
 use super::answer::answer;
 use super::request::{configuration, inputs};

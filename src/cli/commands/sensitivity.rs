@@ -3,13 +3,13 @@
 
 use std::path::PathBuf;
 
-use piezowing_replication::api::sensitivity::{
+use piezowing_core::model_forms::ModelForm;
+use piezowing_core::sensitivity::study::MIN_BASE_POINTS;
+use piezowing_core::sensitivity::StudySettings;
+use piezowing_replication::model::error::Result;
+use piezowing_replication::sensitivity_files::run::{
     enforce_study, study, SensitivityAnswer, SensitivityQuestion, StudyRun,
 };
-use piezowing_replication::model::error::Result;
-use piezowing_replication::model_forms::ModelForm;
-use piezowing_replication::sensitivity::study::MIN_BASE_POINTS;
-use piezowing_replication::sensitivity::StudySettings;
 
 use super::answer::answer;
 use super::request::inputs;

@@ -1,12 +1,12 @@
 //! `piezowing structure`: the single-mode model of one configuration and its steady response
 //! at each voltage, with the method used and the validity checks.
 
-use piezowing_replication::api::structure::{structure, StructureAnswer, StructureRequest};
+use piezowing_core::api::structure::{structure, StructureAnswer, StructureRequest};
+use piezowing_core::model_forms::ModelForm;
+use piezowing_core::resolve::DampingOrigin;
 use piezowing_replication::model::choice::Choice;
 use piezowing_replication::model::error::Result;
 use piezowing_replication::model::structure::steady::Method;
-use piezowing_replication::model_forms::ModelForm;
-use piezowing_replication::resolve::DampingOrigin;
 
 use super::answer::{answer, validity_lines};
 use super::request::{configuration, inputs};

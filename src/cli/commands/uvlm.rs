@@ -1,8 +1,8 @@
 //! `piezowing uvlm`: the vortex-lattice wing pair (issue 30) of the file's wing and flight,
 //! at rest, in rigid flapping or bending in a configuration's single mode, with its verdict
-//! ([`piezowing_replication::api::uvlm`]).
+//! ([`piezowing_core::api::uvlm`]).
 
-use piezowing_replication::api::uvlm::{uvlm, UvlmAnswer, UvlmMotion, UvlmRequest, UvlmRow};
+use piezowing_core::api::uvlm::{uvlm, UvlmAnswer, UvlmMotion, UvlmRequest, UvlmRow};
 use piezowing_replication::model::aero::uvlm::UvlmSettings;
 use piezowing_replication::model::error::Result;
 

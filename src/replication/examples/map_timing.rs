@@ -8,11 +8,12 @@
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
-use piezowing_replication::inputs::case::load_case;
-use piezowing_replication::inputs::source::DataSource;
-use piezowing_replication::inputs::targets::PaperTargets;
-use piezowing_replication::map::{progress_total, response_map, write_map, MapModel, MapRequest};
-use piezowing_replication::resolve::resolve_variant;
+use piezowing_core::inputs::case::load_case;
+use piezowing_core::inputs::source::DataSource;
+use piezowing_core::inputs::targets::PaperTargets;
+use piezowing_core::map::{progress_total, response_map, MapModel, MapRequest};
+use piezowing_core::resolve::resolve_variant;
+use piezowing_replication::map_files::write_map;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().skip(1).collect();

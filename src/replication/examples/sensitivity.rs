@@ -11,10 +11,9 @@
 
 use std::time::Instant;
 
-use piezowing_replication::inputs::source::DataSource;
-use piezowing_replication::sensitivity::{
-    record_study, sensitivity, write_study, StudyCost, StudyInputs, StudySettings,
-};
+use piezowing_core::inputs::source::DataSource;
+use piezowing_core::sensitivity::{sensitivity, StudyInputs, StudySettings};
+use piezowing_replication::sensitivity_files::{record_study, write_study, StudyCost};
 
 fn main() {
     if let Err(e) = run() {

@@ -5,15 +5,15 @@
 use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 
-use crate::context::{Context, CONFIGURATIONS};
-use crate::headline::{HeadlineValue, ValueKind};
-use crate::inputs::targets::{PaperTargets, ToleranceKind};
 use crate::io::plot::{quantity_words, quoted, Chart, LineStyle, Marker, Reference, Series};
 use crate::io::table::Table;
 use crate::product::{Figure, Product};
-use crate::quantities::Quantity;
 use crate::report::configuration_values;
 use crate::report::format::fmt_plain;
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::headline::{HeadlineValue, ValueKind};
+use piezowing_core::inputs::targets::{PaperTargets, ToleranceKind};
+use piezowing_core::quantities::Quantity;
 
 /// Where each configuration sits within its row (in rows).
 const ROW_OFFSET: [f64; 2] = [-0.17, 0.17];

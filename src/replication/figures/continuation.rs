@@ -10,10 +10,10 @@ use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::sweep::Sweep;
 
 use super::curves::{runs, Rows};
-use crate::context::Context;
-use crate::inputs::figures::Window;
 use crate::io::plot::{quoted, Chart, LineStyle, Reference, Series};
 use crate::product::{Figure, Product};
+use piezowing_core::context::Context;
+use piezowing_core::inputs::figures::Window;
 
 pub fn continuation_paper(ctx: &Context) -> Result<Vec<Product>> {
     Ok(vec![Product::Figure(continuation(ctx, "paper")?)])

@@ -3,20 +3,20 @@
 //! ζ of `paper` with its fit), the aerodynamic configuration named like each — the rules of the
 //! keys the explorer changes, and the presentation settings of `explorer.toml`, written as
 //! `book/src/explorer/configurations.js`. The WebAssembly module reads them back with the same
-//! types ([`piezowing_explorer::schema`]), so the explorer starts from exactly these values.
+//! types ([`piezowing_core::api::explore::schema`]), so the explorer starts from exactly these values.
 
-use piezowing_explorer::schema::{
+use piezowing_core::api::explore::schema::{
     AeroConfiguration, Configuration, Damping, DampingCalibration, ExplorerData, InputRules, Rule,
     SCHEMA_VERSION,
 };
 use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::model::DriveFrequency;
 
-use crate::context::{Context, CONFIGURATIONS};
-use crate::inputs::explorer::load_presentation;
-use crate::inputs::quantity::{envelope, Rule as FileRule};
 use crate::product::Product;
-use crate::resolve::ResolvedVariant;
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::inputs::explorer::load_presentation;
+use piezowing_core::inputs::quantity::{envelope, Rule as FileRule};
+use piezowing_core::resolve::ResolvedVariant;
 
 /// The file the explorer's page loads before the module.
 pub const SCRIPT_NAME: &str = "configurations";

@@ -8,11 +8,11 @@ use piezowing_model::aero::flight::{grams_force, payload_g, FlightSweeps, Sweep}
 use piezowing_model::aero::options::SpanIntegral;
 use piezowing_model::error::Result;
 
-use crate::context::Context;
 use crate::io::plot::{quoted, Chart, LineStyle, Reference, Series};
 use crate::io::table::Table;
 use crate::product::{Figure, Product};
-use crate::quantities::{Quantity, Tenths, Volts};
+use piezowing_core::context::Context;
+use piezowing_core::quantities::{Quantity, Tenths, Volts};
 
 /// The aerodynamic configurations drawn, each with its line style.
 const DRAWN: [(&str, LineStyle); 2] = [

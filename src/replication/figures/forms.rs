@@ -8,11 +8,11 @@ use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::multimode::ModalConvergence;
 
 use super::curves::{runs, Rows};
-use crate::context::Context;
-use crate::inputs::figures::Window;
 use crate::io::plot::{quoted, Chart, LineStyle, Reference, Series};
 use crate::product::{Figure, Product};
-use crate::quantities::{Quantity, Volts};
+use piezowing_core::context::Context;
+use piezowing_core::inputs::figures::Window;
+use piezowing_core::quantities::{Quantity, Volts};
 
 pub fn forms_paper(ctx: &Context) -> Result<Vec<Product>> {
     Ok(vec![
@@ -205,7 +205,7 @@ fn push_paper_tips_and_limit(chart: &mut Chart, ctx: &Context, model: &Structura
 fn forms_over_frequency(ctx: &Context, name: &str) -> Result<Figure> {
     let v = ctx.variant(name)?;
     let model = &v.model;
-    let i = crate::beyond::config_index(name)?;
+    let i = piezowing_core::beyond::config_index(name)?;
     let settings = ctx.inputs.figures.beyond;
     let window = settings.window[i];
     let top = ctx.top_voltage();

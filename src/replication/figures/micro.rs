@@ -5,10 +5,10 @@ use piezowing_model::error::{Error, Result};
 use piezowing_model::numerics::dopri5::ModalState;
 use piezowing_model::numerics::periodic::{time_history, tolerances};
 
-use crate::context::Context;
 use crate::io::plot::{Chart, LineStyle, Series};
 use crate::io::table::Table;
 use crate::product::{Figure, Product};
+use piezowing_core::context::Context;
 
 pub fn fig06(ctx: &Context) -> Result<Vec<Product>> {
     history(ctx, "fig06", 0, 6)

@@ -22,9 +22,9 @@ use std::sync::OnceLock;
 
 use piezowing_model::error::{Error, Result};
 
-use crate::context::Context;
-use crate::io::atomic::{commit_all, remove_stale_temporaries};
-use crate::schedule::{self, Heavy::*, HeavyCell, Job};
+use piezowing_core::context::Context;
+use piezowing_core::files::atomic::{commit_all, remove_stale_temporaries};
+use piezowing_core::schedule::{self, Heavy::*, HeavyCell, Job};
 
 /// One entry of the registry.
 pub struct Entry {
@@ -37,7 +37,7 @@ pub struct Entry {
     /// computes those first, on every core ([`Context::warm_flight`]).
     pub uses_flight: bool,
     /// The heavy cells of the context it reads on the paper's files (a test checks that they
-    /// are exactly these): a run computes them as jobs of their own ([`crate::schedule`]),
+    /// are exactly these): a run computes them as jobs of their own ([`piezowing_core::schedule`]),
     /// beside the entries. On another wing file an entry may read one more (the model-forms
     /// figure of a configuration that drops k3 draws the all-terms continuation too), which it
     /// then computes itself, later.
@@ -297,7 +297,7 @@ pub fn build_and_write(
     done: &(dyn Fn(&'static str) + Sync),
 ) -> Result<WriteOutcome> {
     remove_temporaries(out);
-    let built = crate::context::timed("build", || {
+    let built = piezowing_core::context::timed("build", || {
         run_each(ctx, names, done, |_, products| {
             let mut files = vec![];
             let mut staged = vec![];
@@ -321,7 +321,7 @@ pub fn build_and_write(
             Err(e) => outcome.failed.push((name, e)),
         }
     }
-    crate::context::timed("write", || {
+    piezowing_core::context::timed("write", || {
         outcome.replaced = commit_all(all)?.into_iter().filter(|r| *r).count();
         Ok(outcome)
     })
@@ -361,17 +361,18 @@ fn run_each<T: Send + Sync>(
     let built: Vec<OnceLock<Result<T>>> = entries.iter().map(|_| OnceLock::new()).collect();
     schedule::in_order(jobs.len(), |j| match jobs[j] {
         Job::Cell(cell) => {
-            crate::context::timed(&format!("cell {cell:?}"), || ctx.compute_cell(cell))
+            piezowing_core::context::timed(&format!("cell {cell:?}"), || ctx.compute_cell(cell))
         }
         Job::Entry(name) => {
             let Some(i) = entries.iter().position(|e| e.name == name) else {
                 return;
             };
             let e = entries[i];
-            let result = crate::context::timed(&format!("entry {name}"), || (e.build)(ctx))
-                .map(|p| own_wing(p, ctx.inputs.own_wing.as_deref()))
-                .and_then(|p| finish(name, p))
-                .map_err(|err| err.context(format!("output `{name}`")));
+            let result =
+                piezowing_core::context::timed(&format!("entry {name}"), || (e.build)(ctx))
+                    .map(|p| own_wing(p, ctx.inputs.own_wing.as_deref()))
+                    .and_then(|p| finish(name, p))
+                    .map_err(|err| err.context(format!("output `{name}`")));
             let _ = built[i].set(result);
             done(name);
         }

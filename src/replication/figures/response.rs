@@ -8,10 +8,10 @@ use piezowing_model::error::Result;
 use piezowing_model::numerics::dopri5::ModalState;
 use piezowing_model::structure::mms;
 
-use crate::context::Context;
 use crate::io::plot::{quoted, Chart, LineStyle, Reference, Series};
 use crate::io::table::Table;
 use crate::product::{Figure, Product};
+use piezowing_core::context::Context;
 
 pub fn paper(ctx: &Context) -> Result<Vec<Product>> {
     let to = ctx.inputs.figures.frequency_response.to_hz;

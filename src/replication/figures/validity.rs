@@ -7,10 +7,10 @@ use piezowing_model::error::Result;
 use piezowing_model::structure::steady::steady_result;
 use piezowing_model::validity::Check;
 
-use crate::context::Context;
 use crate::io::plot::{quoted, Chart, LineStyle, Reference, Region, Series};
 use crate::io::table::Table;
 use crate::product::{Figure, Product};
+use piezowing_core::context::Context;
 
 pub fn paper(ctx: &Context) -> Result<Vec<Product>> {
     Ok(vec![Product::Figure(map(ctx, "paper")?)])
@@ -85,7 +85,7 @@ fn map(ctx: &Context, name: &str) -> Result<Figure> {
                     0,
                     format!(
                         "error: {}",
-                        crate::inputs::source::excerpt(&e.to_string(), 60)
+                        piezowing_core::inputs::source::excerpt(&e.to_string(), 60)
                     ),
                 ),
             }

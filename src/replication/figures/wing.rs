@@ -8,11 +8,11 @@ use piezowing_model::error::{Error, Result};
 use piezowing_model::numerics::dopri5::ModalState;
 use piezowing_model::numerics::periodic::{time_history, tolerances};
 
-use crate::context::Context;
 use crate::io::plot::{Chart, LineStyle, Reference, Series};
 use crate::io::table::Table;
 use crate::product::{Figure, Product};
-use crate::quantities::{Quantity, Volts};
+use piezowing_core::context::Context;
+use piezowing_core::quantities::{Quantity, Volts};
 use piezowing_model::structure::options::FlappingAngleReading;
 
 /// One configuration's panel of Fig. 8 and its data.

@@ -1,6 +1,5 @@
-//! Writing results: tables (polars CSV), charts (plotters SVG and PNG), atomically.
+//! Writing results: tables (polars CSV) and charts (plotters SVG and PNG), staged for the
+//! core's atomic writes ([`piezowing_core::files::atomic`]).
 
-pub mod atomic;
-pub mod digest;
 pub mod plot;
 pub mod table;

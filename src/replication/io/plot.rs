@@ -11,7 +11,7 @@
 //!   ([`tick_label`]);
 //! - a title that is too long for the figure is set in a smaller font, not clipped.
 
-use crate::io::atomic::{stage, stage_bytes, Staged};
+use piezowing_core::files::atomic::{stage, stage_bytes, Staged};
 use piezowing_model::error::{Error, Result};
 use plotters::prelude::*;
 use plotters::style::FontStyle;

@@ -4,7 +4,7 @@
 use polars::prelude::*;
 use std::path::Path;
 
-use crate::io::atomic::{stage_bytes, Staged};
+use piezowing_core::files::atomic::{stage_bytes, Staged};
 use piezowing_model::error::{Error, Result};
 
 /// A column of a table to be written.

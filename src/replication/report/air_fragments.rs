@@ -7,9 +7,9 @@ use piezowing_model::error::Result;
 
 use super::format::{fmt_sig, markdown_table};
 use super::fragments::holds;
-use crate::context::{Context, CONFIGURATIONS};
-use crate::headline::HeadlineValue;
-use crate::quantities::{Quantity, Volts};
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::headline::HeadlineValue;
+use piezowing_core::quantities::{Quantity, Volts};
 
 fn find(values: &[HeadlineValue], q: Quantity, config: &str) -> Option<HeadlineValue> {
     values

@@ -11,10 +11,10 @@ use piezowing_model::aero::flight::grams_force;
 use piezowing_model::error::Result;
 
 use super::format::{fmt_sig, markdown_table};
-use crate::context::{Context, CONFIGURATIONS};
-use crate::inputs::case::load_case;
-use crate::inputs::overrides::parse_table;
-use crate::resolve::resolve_variant;
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::inputs::case::load_case;
+use piezowing_core::inputs::overrides::parse_table;
+use piezowing_core::resolve::resolve_variant;
 
 /// Relative step of the register.
 pub const RELATIVE_STEP: f64 = 0.10;
@@ -177,7 +177,7 @@ fn headline_triplets(ctx: &Context, overrides: &[String]) -> Result<Vec<[f64; 3]
         let v = resolve_variant(&case, name, &ctx.inputs.targets)?;
         let tip = v.model.amplitude(top)?;
         let spec = aero.variant(name, &case.file)?;
-        let wa = crate::context::wing_aerodynamics(&case, &v, spec.options)?;
+        let wa = piezowing_core::context::wing_aerodynamics(&case, &v, spec.options)?;
         let a = wa.average(
             tip,
             aero.operating.flight_speed_m_s,
@@ -398,7 +398,7 @@ fn why_not(e: &piezowing_model::Error) -> String {
     use piezowing_model::Error;
     match e.root() {
         Error::InvalidParameter { rule, .. } | Error::InvalidInput { rule, .. } => rule.clone(),
-        other => crate::inputs::source::excerpt(&other.to_string(), 120),
+        other => piezowing_core::inputs::source::excerpt(&other.to_string(), 120),
     }
 }
 

@@ -15,9 +15,9 @@ use piezowing_model::validity::{
 };
 
 use super::format::{fmt_percent, fmt_sig, markdown_table};
-use crate::beyond::{folds, jumps};
-use crate::context::{Context, CONFIGURATIONS};
 use crate::product::Product;
+use piezowing_core::beyond::{folds, jumps};
+use piezowing_core::context::{Context, CONFIGURATIONS};
 
 /// The chapter's fragments.
 pub fn fragments(ctx: &Context) -> Result<Vec<Product>> {
@@ -66,7 +66,7 @@ fn calibrated(ctx: &Context) -> Result<String> {
         let grid = ctx.comparison_voltages();
         let mut rows = vec![];
         for (volt, r) in &c.at_voltages {
-            let volts = crate::quantities::Volts::of(*volt);
+            let volts = piezowing_core::quantities::Volts::of(*volt);
             let quoted = |q| {
                 targets
                     .get(q)
@@ -80,11 +80,11 @@ fn calibrated(ctx: &Context) -> Result<String> {
                 .unwrap_or_else(|| "—".into());
             rows.push(vec![
                 format!("{volt:.0}"),
-                quoted(crate::quantities::Quantity::TipAmplitude(volts)),
+                quoted(piezowing_core::quantities::Quantity::TipAmplitude(volts)),
                 fmt_sig(v.amplitude(*volt)? * 1e3),
                 exact_at_cubic,
                 fmt_sig(r.tip_first_harmonic_m * 1e3),
-                quoted(crate::quantities::Quantity::FlapAngle(volts)),
+                quoted(piezowing_core::quantities::Quantity::FlapAngle(volts)),
                 fmt_sig(tip_over_length_angle_rad(r.tip_first_harmonic_m, l).to_degrees()),
                 fmt_sig(r.chord_angle_rad.max_abs().to_degrees()),
             ]);

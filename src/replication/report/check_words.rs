@@ -4,7 +4,7 @@
 use piezowing_model::validity::Check;
 
 use super::format::{fmt_percent, fmt_sig};
-use crate::headline::HeadlineValue;
+use piezowing_core::headline::HeadlineValue;
 
 /// A check in words, for the opening page (the stable names stay in the data files).
 pub fn plain_check(name: &str) -> &'static str {

@@ -6,12 +6,12 @@ use piezowing_model::choice::Choice;
 
 use super::format::{fmt_sig, markdown_table};
 use super::fragments::holds;
-use crate::design::record::{Committed, RECORD_FILE};
-use crate::design::tradeoff::TradeoffPoint;
 use crate::io::plot::{Chart, LineStyle, Reference, Series};
 use crate::io::table::Table;
 use crate::product::Figure;
-use crate::quantities::Quantity;
+use piezowing_core::design::record::{Committed, RECORD_FILE};
+use piezowing_core::design::tradeoff::TradeoffPoint;
+use piezowing_core::quantities::Quantity;
 
 /// The design record as the book shows it.
 pub fn design_record_markdown(committed: &Committed) -> String {
@@ -49,7 +49,7 @@ pub fn design_record_markdown(committed: &Committed) -> String {
                 .collect();
             let none = rows
                 .iter()
-                .any(|v| v.quantity == Quantity::Design(crate::quantities::DesignQuantity::NoDesign));
+                .any(|v| v.quantity == Quantity::Design(piezowing_core::quantities::DesignQuantity::NoDesign));
             let mut s = if none {
                 "No design within the bounds meets the target; the rows after `design_none` are the \
                  best reachable design's (\"the design\" below), whose verdict fails its target.\n\n"
@@ -83,7 +83,8 @@ pub fn tradeoff_figure(committed: &Committed) -> Option<Figure> {
     let case_field_v_per_um = rows
         .iter()
         .find(|r| {
-            r.quantity == Quantity::Design(crate::quantities::DesignQuantity::CaseDriveField)
+            r.quantity
+                == Quantity::Design(piezowing_core::quantities::DesignQuantity::CaseDriveField)
         })?
         .value?;
     if t.is_empty() {
@@ -173,14 +174,16 @@ pub fn tradeoff_figure(committed: &Committed) -> Option<Figure> {
 /// and which it holds fixed, and what the design's lift and payload are beside the same wing
 /// as a still plate. `None` without a current record.
 pub fn design_assumptions_markdown(
-    ctx: &crate::context::Context,
+    ctx: &piezowing_core::context::Context,
     committed: &Committed,
 ) -> piezowing_model::error::Result<String> {
     let Committed::Current { rows, .. } = committed else {
         return Ok(String::new());
     };
-    let bounds = crate::design::load_bounds(
-        &ctx.inputs.source.read(crate::design::DESIGN_FILE)?,
+    let bounds = piezowing_core::design::load_bounds(
+        &ctx.inputs
+            .source
+            .read(piezowing_core::design::DESIGN_FILE)?,
         &ctx.inputs.targets,
     )?;
     let f = &bounds.field_limit;
@@ -188,14 +191,14 @@ pub fn design_assumptions_markdown(
         "**What the design rests on** (`data/params/{}`). The drive field V/t_p is held below {} \
          of PZT-5H's coercive field {} V/µm, that is {} V/µm: the derating is an assumption \
          (\"{}\"), and the answer moves with it (the trade-off figure below).",
-        crate::design::DESIGN_FILE,
+        piezowing_core::design::DESIGN_FILE,
         fmt_sig(f.fraction),
         fmt_sig(f.coercive_field_v_m * 1e-6),
         fmt_sig(f.limit_v_m() * 1e-6),
         f.source
     );
     let names = |fixed: bool| -> Vec<String> {
-        crate::design::Variable::ALL
+        piezowing_core::design::Variable::ALL
             .iter()
             .filter(|v| bounds.bound(**v).is_fixed() == fixed)
             .map(|v| format!("`{}`", v.spelling()))
@@ -213,7 +216,8 @@ pub fn design_assumptions_markdown(
         }
     ));
     let value = |q: Quantity| rows.iter().find(|v| v.quantity == q).and_then(|v| v.value);
-    let u = crate::quantities::Tenths::of(ctx.inputs.wing.aero()?.operating.flight_speed_m_s);
+    let u =
+        piezowing_core::quantities::Tenths::of(ctx.inputs.wing.aero()?.operating.flight_speed_m_s);
     let still = super::survival::baseline(ctx, &bounds.configuration)?.still_g;
     if let (Some(lift), Some(payload)) = (
         value(Quantity::DesignLift(u)),

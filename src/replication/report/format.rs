@@ -1,7 +1,7 @@
 //! How numbers are printed in the book's fragments: once, here.
 
-use crate::headline::{HeadlineValue, ValueKind};
-use crate::quantities::Quantity;
+use piezowing_core::headline::{HeadlineValue, ValueKind};
+use piezowing_core::quantities::Quantity;
 
 /// Significant digits of every reported number.
 pub const DIGITS: usize = 4;

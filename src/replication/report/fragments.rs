@@ -13,11 +13,11 @@ use super::format::shown;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
 use super::search_fragments::{ablation_markdown, aero_search_markdown, structure_search_markdown};
 use super::Report;
-use crate::context::{Context, CONFIGURATIONS};
-use crate::headline::{HeadlineValue, ValueKind};
-use crate::inputs::targets::{PaperTargets, ToleranceKind};
 use crate::product::Product;
-use crate::quantities::Quantity;
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::headline::{HeadlineValue, ValueKind};
+use piezowing_core::inputs::targets::{PaperTargets, ToleranceKind};
+use piezowing_core::quantities::Quantity;
 
 fn fragment(name: &str, text: String) -> Product {
     Product::Fragment {

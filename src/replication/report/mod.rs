@@ -26,13 +26,13 @@ use piezowing_model::aero::options::AeroOptions;
 use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 
-use crate::context::{Context, CONFIGURATIONS};
-use crate::headline::{aero_values, structural_values, HeadlineValue};
-use crate::inputs::case::DampingSpec;
 use crate::io::table::Table;
 use crate::product::Product;
-use crate::search::aero::{self as aero_search, AeroTrial};
-use crate::search::structure::{self as structure_search, StructuralTrial};
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::headline::{aero_values, structural_values, HeadlineValue};
+use piezowing_core::inputs::case::DampingSpec;
+use piezowing_core::search::aero::{self as aero_search, AeroTrial};
+use piezowing_core::search::structure::{self as structure_search, StructuralTrial};
 
 /// One row of the ablation: one aerodynamic option changed from the `paper` configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -72,9 +72,9 @@ pub fn configuration_values(ctx: &Context, name: &str) -> Result<Vec<HeadlineVal
         aero.operating.flight_speed_m_s,
         aero.operating.theta_a_check_rad,
     );
-    crate::headline::attach_aero_validity(&mut aero_out, &out, ctx, name)?;
+    piezowing_core::headline::attach_aero_validity(&mut aero_out, &out, ctx, name)?;
     out.extend(aero_out);
-    crate::headline::mark_selected(&mut out, &ctx.inputs.targets);
+    piezowing_core::headline::mark_selected(&mut out, &ctx.inputs.targets);
     Ok(out)
 }
 
@@ -144,7 +144,7 @@ pub fn compute(ctx: &Context) -> Result<Report> {
             rayon::join(
                 || all_configuration_values(ctx),
                 || {
-                    crate::context::timed("report: structural search", || {
+                    piezowing_core::context::timed("report: structural search", || {
                         structure_search::search(
                             case,
                             &paper.options,
@@ -159,12 +159,12 @@ pub fn compute(ctx: &Context) -> Result<Report> {
         || {
             rayon::join(
                 || {
-                    crate::context::timed("report: aerodynamic search", || {
+                    piezowing_core::context::timed("report: aerodynamic search", || {
                         aero_search::search(ctx, "paper")
                     })
                 },
                 || {
-                    crate::context::timed("report: ablation", || {
+                    piezowing_core::context::timed("report: ablation", || {
                         ablation_jobs
                             .par_iter()
                             .map(|(k, v, o)| ablation_row(ctx, k, v, *o))
@@ -214,14 +214,14 @@ pub fn configuration_mismatches(report: &Report, ctx: &Context) -> Result<Vec<St
 /// their verdicts), the fragments of the chapter "How far the model holds", and the opening
 /// verdict, which weighs the paper's numbers against them.
 pub fn build_beyond(ctx: &Context) -> Result<Vec<Product>> {
-    use crate::context::timed;
+    use piezowing_core::context::timed;
     let (beyond, values) = rayon::join(
         || {
             CONFIGURATIONS
                 .par_iter()
                 .map(|name| {
                     timed(&format!("report: beyond values {name}"), || {
-                        crate::headline::beyond_values(ctx, name)
+                        piezowing_core::headline::beyond_values(ctx, name)
                     })
                 })
                 .collect::<Result<Vec<_>>>()
@@ -231,16 +231,16 @@ pub fn build_beyond(ctx: &Context) -> Result<Vec<Product>> {
     );
     let (mut beyond, values) = (beyond?, values?);
     beyond.extend(timed("report: vortex lattice", || {
-        crate::uvlm::uvlm_rows(ctx)
+        piezowing_core::uvlm::uvlm_rows(ctx)
     })?);
     for name in CONFIGURATIONS {
         beyond.extend(timed(&format!("report: the air's damping {name}"), || {
-            crate::air::air_rows(ctx, name)
+            piezowing_core::air::air_rows(ctx, name)
         })?);
     }
     // The design search is too slow for this run: its committed record supplies its rows.
-    let committed = crate::design::record::committed(&ctx.inputs)?;
-    if let crate::design::record::Committed::Current { rows, .. } = &committed {
+    let committed = piezowing_core::design::record::committed(&ctx.inputs)?;
+    if let piezowing_core::design::record::Committed::Current { rows, .. } = &committed {
         beyond.extend(rows.iter().cloned());
     }
     // The verdict names how many readings the structural search chose among: its distinct
@@ -310,7 +310,7 @@ pub fn build_beyond(ctx: &Context) -> Result<Vec<Product>> {
 
 /// The registry entry `headline`: the report's tables and every generated fragment.
 pub fn build(ctx: &Context) -> Result<Vec<Product>> {
-    use crate::context::timed;
+    use piezowing_core::context::timed;
     let report = timed("report: numbers, searches, ablation", || compute(ctx))?;
     let mismatches = configuration_mismatches(&report, ctx)?;
     let mut out = vec![
@@ -338,7 +338,7 @@ pub fn build(ctx: &Context) -> Result<Vec<Product>> {
 fn values_table(name: &str, r: &[HeadlineValue], ctx: &Context) -> Table {
     // The paper's values are compared only with the paper's wing: for a wing of the user's
     // own, the columns stay empty.
-    let none = crate::inputs::targets::PaperTargets {
+    let none = piezowing_core::inputs::targets::PaperTargets {
         file: String::new(),
         targets: Default::default(),
     };
@@ -363,7 +363,10 @@ fn values_table(name: &str, r: &[HeadlineValue], ctx: &Context) -> Table {
             "paper",
             r.iter()
                 .map(|x| match targets.get(x.quantity) {
-                    Some(t) if t.tolerance_kind == crate::inputs::targets::ToleranceKind::Sign => {
+                    Some(t)
+                        if t.tolerance_kind
+                            == piezowing_core::inputs::targets::ToleranceKind::Sign =>
+                    {
                         if t.value < 0.0 {
                             "negative"
                         } else {

@@ -6,9 +6,9 @@ use std::fmt::Write as _;
 use super::format::shown;
 use super::format::{fmt_percent, fmt_sig, markdown_table};
 use super::AblationRow;
-use crate::quantities::Quantity;
-use crate::search::aero::{self as aero_search, AeroTrial};
-use crate::search::structure::{self as structure_search, StructuralTrial};
+use piezowing_core::quantities::Quantity;
+use piezowing_core::search::aero::{self as aero_search, AeroTrial};
+use piezowing_core::search::structure::{self as structure_search, StructuralTrial};
 
 /// The options whose value differs between rows, and the (option, value) pairs every row
 /// shares: a table of combinations shows the first as columns and states the second once.

@@ -10,10 +10,11 @@ use serde_json::Value;
 use piezowing_model::error::{Error, Result};
 
 use super::format::{fmt_sig, markdown_table};
-use crate::context::{Inputs, CONFIGURATIONS};
 use crate::product::Product;
-use crate::sensitivity::output::Record;
-use crate::sensitivity::{is_current, read_sidecar, StudyInputs};
+use crate::sensitivity_files::output::Record;
+use crate::sensitivity_files::{is_current, read_sidecar};
+use piezowing_core::context::{Inputs, CONFIGURATIONS};
+use piezowing_core::sensitivity::StudyInputs;
 
 /// A total index below this is not listed among an output's drivers.
 const DRIVER_ST: f64 = 0.05;
@@ -36,9 +37,9 @@ fn study_dir(inputs: &Inputs) -> Option<PathBuf> {
 
 fn read_json(path: &Path) -> Result<Option<Value>> {
     // The study's JSON grows with its outputs, not its samples: a parameter file's limit x 16.
-    let read = crate::inputs::source::read_bounded(
+    let read = piezowing_core::inputs::source::read_bounded(
         path,
-        16 * crate::inputs::source::MAX_FILE_BYTES,
+        16 * piezowing_core::inputs::source::MAX_FILE_BYTES,
         "a study's JSON",
     );
     match read.map(|s| s.text) {

@@ -13,11 +13,11 @@ use piezowing_model::validity::Validity;
 
 use super::check_words::plain_checks;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
-use crate::context::{Context, CONFIGURATIONS};
-use crate::headline::HeadlineValue;
-use crate::inputs::targets::PaperTargets;
-use crate::quantities::{Quantity, Tenths, Volts};
-use crate::resolve::ResolvedVariant;
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::headline::HeadlineValue;
+use piezowing_core::inputs::targets::PaperTargets;
+use piezowing_core::quantities::{Quantity, Tenths, Volts};
+use piezowing_core::resolve::ResolvedVariant;
 
 /// The lift of one wing (g) of aerodynamic configuration `name` at a tip amplitude (m), at the
 /// operating point (flight speed, θ_a), with the aerodynamic checks of that cycle average.

@@ -7,9 +7,9 @@ use piezowing_model::error::Result;
 
 use super::format::{fmt_sig, markdown_table};
 use super::fragments::holds;
-use crate::context::{Context, CONFIGURATIONS};
-use crate::headline::HeadlineValue;
-use crate::quantities::{Quantity, Tenths, UvlmQuantity as U, Volts};
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::headline::HeadlineValue;
+use piezowing_core::quantities::{Quantity, Tenths, UvlmQuantity as U, Volts};
 
 /// The value of `q` for configuration `config` among `values`.
 fn find<'a>(values: &'a [HeadlineValue], q: Quantity, config: &str) -> Option<&'a HeadlineValue> {

@@ -11,8 +11,8 @@ use piezowing_model::structure::steady::steady_result;
 use piezowing_model::validity::ALL_CHECKS;
 
 use super::format::{fmt_sig, markdown_table};
-use crate::context::{Context, CONFIGURATIONS};
 use crate::product::Product;
+use piezowing_core::context::{Context, CONFIGURATIONS};
 
 /// The chapter's fragments.
 pub fn fragments(ctx: &Context) -> Result<Vec<Product>> {

@@ -18,13 +18,13 @@ use super::format::shown;
 use super::format::{fmt_percent, fmt_plain, fmt_sig, markdown_table};
 use super::fragments::{counts, tolerance_groups};
 use super::survival::{baseline, still_share, Baseline};
-use crate::context::{Context, CONFIGURATIONS};
-use crate::headline::{HeadlineValue, ValueKind};
-use crate::inputs::aero::AeroInputs;
-use crate::inputs::case::Case;
-use crate::inputs::targets::{PaperTargets, ToleranceKind};
-use crate::quantities::{Quantity, Tenths, Volts};
-use crate::resolve::ResolvedVariant;
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::headline::{HeadlineValue, ValueKind};
+use piezowing_core::inputs::aero::AeroInputs;
+use piezowing_core::inputs::case::Case;
+use piezowing_core::inputs::targets::{PaperTargets, ToleranceKind};
+use piezowing_core::quantities::{Quantity, Tenths, Volts};
+use piezowing_core::resolve::ResolvedVariant;
 
 /// How many of a configuration's predictions with a paper value are maxima that lie at the
 /// end of their sweep (counted among the predictions, never as reproduced).

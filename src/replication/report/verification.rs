@@ -18,9 +18,9 @@ use piezowing_model::structure::section::section_model;
 use piezowing_model::validity::{MMS_DETUNING_LIMIT, MMS_NONLINEAR_SHIFT_LIMIT};
 
 use super::format::fmt_sig;
-use crate::context::{Context, CONFIGURATIONS};
-use crate::inputs::case::load_case;
-use crate::resolve::resolve_variant;
+use piezowing_core::context::{Context, CONFIGURATIONS};
+use piezowing_core::inputs::case::load_case;
+use piezowing_core::resolve::resolve_variant;
 
 /// Literature value of the first-mode cubic curvature coefficient of a uniform cantilever,
 /// mass-normalised (∫φ² = 1, l = EI = m = 1): α1 = 2∫φ'²φ''² ≈ 40.44.

@@ -14,9 +14,9 @@ use piezowing_model::choice::Choice;
 use piezowing_model::error::Result;
 
 use super::format::{fmt_percent, fmt_sig};
-use crate::context::Context;
-use crate::headline::HeadlineValue;
-use crate::quantities::{Quantity, Tenths, Volts};
+use piezowing_core::context::Context;
+use piezowing_core::headline::HeadlineValue;
+use piezowing_core::quantities::{Quantity, Tenths, Volts};
 
 /// The fragment `wing_count.md` for the `paper` configuration's headline values.
 pub fn wing_count_markdown(values: &[HeadlineValue], ctx: &Context) -> Result<String> {

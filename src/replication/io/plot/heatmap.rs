@@ -9,7 +9,7 @@ use plotters::prelude::*;
 use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::*;
-use crate::io::atomic::{stage, stage_bytes, Staged};
+use piezowing_core::files::atomic::{stage, stage_bytes, Staged};
 
 /// A line over a heat map.
 #[derive(Debug, Clone)]
