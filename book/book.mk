@@ -5,11 +5,11 @@
 #   make book        copy figures/ and data/*.csv into the book, build it, stamp each page with the
 #                    version and commit (scripts/stamp-book.py), and fail on any build warning,
 #                    broken include, missing image, broken internal link, unlabelled listing or
-#                    thin bibliography (scripts/check-book.py)
+#                    thin bibliography (scripts/book-static-check.py)
 #   make book-check  build, then load every chapter in headless Chromium at 1280 and 800 px and
 #                    measure: images loaded, math rendered, nothing overflows its container without
 #                    a scroll bar, every CSV link answers, the first page shows the counts that
-#                    data/headline.csv implies (scripts/book-check.py); installs Debian's chromium
+#                    data/headline.csv implies (scripts/book-browser-check.py); installs Debian's chromium
 #                    if it is absent
 #
 # Needs cargo, python3 (standard library only) and, for book-check, apt-get (as root, or sudo).
@@ -19,7 +19,7 @@
 #   a WARN when another mdbook calls it, and a WARN fails `make book`.
 # - mdbook-katex 0.10.0 renders with KaTeX 0.16.4: the stylesheet and fonts vendored in
 #   book/src/katex/ must be of that same KaTeX release (see book/src/katex/README.md).
-# - No mdbook-linkcheck2: scripts/check-book.py checks every local link, image and fragment itself,
+# - No mdbook-linkcheck2: scripts/book-static-check.py checks every local link, image and fragment itself,
 #   and linkcheck2 took the longest of the three installs on this 2-core machine.
 MDBOOK_VERSION            ?= 0.5.3
 MDBOOK_KATEX_VERSION      ?= 0.10.0
@@ -65,7 +65,7 @@ book: book-tools
 	  cat $(BOOK_LOG); \
 	  if [ $$status -ne 0 ]; then echo "book: mdbook build failed (exit $$status)"; exit $$status; fi
 	@python3 scripts/stamp-book.py --html $(BOOK_HTML) --cargo Cargo.toml --mdbook-version $(MDBOOK_VERSION)
-	@python3 scripts/check-book.py --src $(BOOK_SRC) --html $(BOOK_HTML) --log $(BOOK_LOG)
+	@python3 scripts/book-static-check.py --src $(BOOK_SRC) --html $(BOOK_HTML) --log $(BOOK_LOG)
 
 book-check: book
 	@if ! command -v chromium > /dev/null 2>&1; then \
@@ -73,4 +73,4 @@ book-check: book
 	  if [ "$$(id -u)" -eq 0 ]; then SUDO=; else SUDO=sudo; fi; \
 	  $$SUDO apt-get update && $$SUDO apt-get install -y chromium || exit 1; \
 	fi
-	@python3 scripts/book-check.py --src $(BOOK_SRC) --html $(BOOK_HTML) --headline data/headline.csv --widths 1280,800
+	@python3 scripts/book-browser-check.py --src $(BOOK_SRC) --html $(BOOK_HTML) --headline data/headline.csv --widths 1280,800

@@ -33,7 +33,7 @@ figures: explorer-module
 book-check: explorer-check
 
 # What the module is built from: its digest is recorded in the module's header.
-EXPLORER_SOURCES := Cargo.toml Cargo.lock src/model src/explorer
+EXPLORER_SOURCES := Cargo.toml Cargo.lock src/model src/core src/explorer data/params
 EXPLORER_KEEP := python3 scripts/embed-wasm.py --check --out $(EXPLORER_MODULE) --sources $(EXPLORER_SOURCES)
 
 # Where the pinned compiler or the wasm32 target cannot be had (a machine whose rustup cannot

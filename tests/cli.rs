@@ -152,6 +152,8 @@ fn a_changed_layer_carries_its_own_mass_into_the_payload() {
             "--keep-damping",
             "--tip-amplitude",
             "0.01",
+            "--frequency-hz",
+            "41",
             "--json",
         ])
     };

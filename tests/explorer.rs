@@ -46,6 +46,7 @@ fn start(data: &ExplorerData, name: &str, voltage_v: f64) -> Inputs {
         flight_speed_m_s: Some(c.aero.flight_speed_m_s),
         aero_variant: None,
         form: None,
+        aero_options: Default::default(),
     }
 }
 
@@ -118,7 +119,19 @@ fn the_explorer_computes_what_its_commands_compute() {
     modes.form = Some("modes:3".into());
     let mut exact = start(&data, "consistent", 120.0);
     exact.form = Some("exact".into());
-    points.extend([jump, resonance, wing, flight, patch, planform, modes, exact]);
+    // DeLaurier's options: strip theory along the span on the paper's wing, the post-stall
+    // regime off on the consistent one.
+    let mut strips = start(&data, "paper", 90.0);
+    strips
+        .aero_options
+        .insert("span_model".into(), "strip_integration".into());
+    let mut attached = start(&data, "consistent", 60.0);
+    attached
+        .aero_options
+        .insert("separated_flow".into(), "false".into());
+    points.extend([
+        jump, resonance, wing, flight, patch, planform, modes, exact, strips, attached,
+    ]);
     // Random requests (a fixed seed, so a failure is reproducible): every input the page sends,
     // drawn within the ranges a reader's controls reach.
     let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
@@ -315,6 +328,10 @@ fn bad_inputs_are_messages_and_extreme_ones_do_not_panic() {
         }),
         ("chord", |i| i.chord_m = None),
         ("--model", |i| i.form = Some("fourier".into())),
+        ("span_model", |i| {
+            i.aero_options
+                .insert("span_model".into(), "nonsense".into());
+        }),
     ];
     for (key, edit) in refused {
         let mut i = base.clone();

@@ -87,7 +87,7 @@ fn digest(wing_overrides: &[String], micro_overrides: &[String]) -> Result<Strin
                 sig(avg(2.0 * aero.constants.stall_angle_max_rad)?.mean_lift_n)
             );
             // The drive field against the coercive field (the check the coercive field feeds).
-            for c in piezowing_model::verdict::drive_checks(&v.model, volt) {
+            for c in piezowing_model::structure::verdict::drive_checks(&v.model, volt) {
                 let _ = writeln!(s, "    {}={}", c.name, sig(c.value));
             }
         }

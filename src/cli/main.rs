@@ -226,53 +226,7 @@ pub enum Command {
     /// A response map over drive frequency × voltage, swept up and down (hysteresis), with
     /// lift, thrust and payload and the verdict of every cell: CSV and a heat map.
     #[command(allow_negative_numbers = true)]
-    Map {
-        #[command(flatten)]
-        inputs: InputArgs,
-        #[command(flatten)]
-        config: ConfigArgs,
-        /// Lowest drive frequency (Hz).
-        #[arg(long, default_value_t = 30.0)]
-        from: f64,
-        /// Highest drive frequency (Hz).
-        #[arg(long, default_value_t = 60.0)]
-        to: f64,
-        /// Frequencies of the grid.
-        #[arg(long, default_value_t = 61)]
-        frequencies: usize,
-        /// Lowest voltage amplitude (V).
-        #[arg(long, default_value_t = 30.0)]
-        from_voltage: f64,
-        /// Highest voltage amplitude (V).
-        #[arg(long, default_value_t = 150.0)]
-        to_voltage: f64,
-        /// Voltages of the grid.
-        #[arg(long, default_value_t = 5)]
-        voltages: usize,
-        /// Flight speed U (m/s) of the aerodynamics; default: the file's.
-        #[arg(long)]
-        speed: Option<f64>,
-        /// Flapping-axis pitch θa (deg); default: the file's.
-        #[arg(long)]
-        theta_a_deg: Option<f64>,
-        /// Aerodynamic configuration ([aero.variants.NAME]); default: the one named like
-        /// --variant.
-        #[arg(long)]
-        aero_variant: Option<String>,
-        /// Model form: single (or cubic: the cubic single mode, Eq. 11), exact or exact:LINKS
-        /// (beside it the geometrically exact wing; cells where the two differ by more than 3%
-        /// are marked).
-        #[arg(long, default_value = "single")]
-        model: String,
-        /// Output folder (default: the project root found above the working directory); the
-        /// four files of --stem there are replaced, together (the run says so).
-        #[arg(long, value_name = "DIR")]
-        out: Option<PathBuf>,
-        /// Name of the files written into the output folder: STEM.csv (the cells), STEM_jumps.csv
-        /// (the folds and jumps per voltage), STEM.svg and STEM.png (the heat map).
-        #[arg(long, default_value = "map")]
-        stem: String,
-    },
+    Map(MapArgs),
     /// Redesign the unimorph and wing for a target flapping angle under the `consistent`
     /// physics within the bounds of a design file, confirmed by the exact wing.
     Design {
@@ -367,6 +321,56 @@ pub enum Command {
     },
 }
 
+/// The arguments of `piezowing map`.
+#[derive(Args, Debug)]
+pub struct MapArgs {
+    #[command(flatten)]
+    pub inputs: InputArgs,
+    #[command(flatten)]
+    pub config: ConfigArgs,
+    /// Lowest drive frequency (Hz).
+    #[arg(long, default_value_t = 30.0)]
+    pub from: f64,
+    /// Highest drive frequency (Hz).
+    #[arg(long, default_value_t = 60.0)]
+    pub to: f64,
+    /// Frequencies of the grid.
+    #[arg(long, default_value_t = 61)]
+    pub frequencies: usize,
+    /// Lowest voltage amplitude (V).
+    #[arg(long, default_value_t = 30.0)]
+    pub from_voltage: f64,
+    /// Highest voltage amplitude (V).
+    #[arg(long, default_value_t = 150.0)]
+    pub to_voltage: f64,
+    /// Voltages of the grid.
+    #[arg(long, default_value_t = 5)]
+    pub voltages: usize,
+    /// Flight speed U (m/s) of the aerodynamics; default: the file's.
+    #[arg(long)]
+    pub speed: Option<f64>,
+    /// Flapping-axis pitch θa (deg); default: the file's.
+    #[arg(long)]
+    pub theta_a_deg: Option<f64>,
+    /// Aerodynamic configuration ([aero.variants.NAME]); default: the one named like
+    /// --variant.
+    #[arg(long)]
+    pub aero_variant: Option<String>,
+    /// Model form: single (or cubic: the cubic single mode, Eq. 11), exact or exact:LINKS
+    /// (beside it the geometrically exact wing; cells where the two differ by more than 3%
+    /// are marked).
+    #[arg(long, default_value = "single")]
+    pub model: String,
+    /// Output folder (default: the project root found above the working directory); the
+    /// four files of --stem there are replaced, together (the run says so).
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Name of the files written into the output folder: STEM.csv (the cells), STEM_jumps.csv
+    /// (the folds and jumps per voltage), STEM.svg and STEM.png (the heat map).
+    #[arg(long, default_value = "map")]
+    pub stem: String,
+}
+
 impl Command {
     /// The subcommand's name, as typed.
     pub fn name(&self) -> &'static str {
@@ -377,7 +381,7 @@ impl Command {
             Command::Uvlm { .. } => "uvlm",
             Command::Figures { .. } => "figures",
             Command::Params { .. } => "params",
-            Command::Map { .. } => "map",
+            Command::Map(_) => "map",
             Command::Design { .. } => "design",
             Command::Sensitivity { .. } => "sensitivity",
         }

@@ -10,8 +10,8 @@ use piezowing_model::aero::flight::{aero_validity, WingAerodynamics};
 use piezowing_model::aero::wing::equivalent_damping_ratio;
 use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::model::StructuralModel;
+use piezowing_model::structure::verdict::{structural_verdict, StructuralPoint};
 use piezowing_model::validity::Validity;
-use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
 use crate::context::Context;
 use crate::headline::{HeadlineValue, ValueKind};

@@ -9,8 +9,8 @@ use piezowing_model::choice;
 use piezowing_model::error::Result;
 use piezowing_model::structure::exact::ExactResponse;
 use piezowing_model::structure::model::StructuralModel;
+use piezowing_model::structure::verdict::{structural_verdict, StructuralPoint};
 use piezowing_model::validity::{Check, Validity, EXACT_DISCRETISATION};
-use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
 use crate::beyond::{folds, jumps};
 use crate::context::Context;

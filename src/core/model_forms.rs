@@ -12,8 +12,8 @@ use piezowing_model::motion::tip_over_length_angle_rad;
 use piezowing_model::structure::exact::ExactSettings;
 use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::multimode::{modal_convergence_check, MultiModeModel, MAX_MODES};
+use piezowing_model::structure::verdict::{structural_verdict, StructuralPoint};
 use piezowing_model::validity::{Check, Validity, EXACT_DISCRETISATION};
-use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
 use crate::beyond::{
     exact_at_drive, exact_convergence, exact_wing, modal_convergence_at_drive, modes_at_drive,

@@ -22,8 +22,8 @@ use piezowing_model::numerics::roots::brent;
 use piezowing_model::structure::model::{DriveFrequency, StructuralModel};
 use piezowing_model::structure::multimode::basis::modal_basis;
 use piezowing_model::structure::multimode::model::MultiModeModel;
+use piezowing_model::structure::verdict::{structural_verdict, StructuralPoint};
 use piezowing_model::validity::{Validity, EXACT_DISCRETISATION};
-use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 use rayon::prelude::*;
 
 use crate::context::{Context, CONFIGURATIONS};

@@ -23,6 +23,5 @@ pub mod motion;
 pub mod numerics;
 pub mod structure;
 pub mod validity;
-pub mod verdict;
 
 pub use error::{Error, ErrorKind, Result};

@@ -296,10 +296,30 @@ window.PIEZOWING_EXPLORER_DATA = {
         "to": 40.0,
         "step": 0.1
       },
+      "piezo_thickness_um": {
+        "from": 20.0,
+        "to": 600.0,
+        "step": 5.0
+      },
+      "d31_pm_v": {
+        "from": -700.0,
+        "to": -10.0,
+        "step": 5.0
+      },
       "substrate_thickness_um": {
         "from": 50.0,
         "to": 500.0,
         "step": 5.0
+      },
+      "wing_length_mm": {
+        "from": 15.0,
+        "to": 80.0,
+        "step": 0.5
+      },
+      "chord_mm": {
+        "from": 3.0,
+        "to": 30.0,
+        "step": 0.5
       },
       "damping_ratio": {
         "from": 0.001,
@@ -321,6 +341,7 @@ window.PIEZOWING_EXPLORER_DATA = {
       "points": 301,
       "margin": 0.15,
       "max_over_natural": 2.0
-    }
+    },
+    "curve_points": 41
   }
 };

@@ -147,7 +147,7 @@
   ];
 
   const configurationOf = name => DATA.configurations.find(c => c.name === name);
-  const state = {configuration: DATA.configurations[0].name, values: {}, form: 'single'};
+  const state = {configuration: DATA.configurations[0].name, values: {}, form: 'single', aero: {}};
   // The model forms a reader may add beside the single mode (the command line's --model).
   const FORMS = [['single', 'single mode only'], ['modes:3', 'N modes (3)'], ['modes:5', 'N modes (5)'],
     ['exact', 'the geometrically exact wing']];
@@ -163,14 +163,24 @@
     b.range.value = String(value * Math.pow(10, control.shift));
   }
 
+  // An aerodynamic option's value in the configuration, as its spelling.
+  const ownOption = (c, key) => String(c.aero.options[key]);
+
+  function setOption(key, value) {
+    state.aero[key] = value;
+    if (boxes[`aero.${key}`]) boxes[`aero.${key}`].value = value;
+  }
+
   function startValues(name) {
     const c = configurationOf(name);
     for (const control of CONTROLS) setControl(control, control.start(c));
+    for (const o of DATA.aero_options) setOption(o.key, ownOption(c, o.key));
   }
 
   function inputs() {
     return Object.assign({configuration: state.configuration}, state.values,
-      {aero_variant: null, form: state.form === 'single' ? null : state.form});
+      {aero_variant: null, form: state.form === 'single' ? null : state.form,
+       aero_options: Object.assign({}, state.aero)});
   }
 
   // The permalink: the inputs in the address's fragment, so a copied address opens the same
@@ -181,6 +191,7 @@
       const x = state.values[control.key];
       if (x !== null && x !== undefined) q.set(control.key, String(x));
     }
+    for (const [k, v] of Object.entries(state.aero)) q.set(`aero.${k}`, v);
     history.replaceState(null, '', '#explore?' + q.toString());
   }
 
@@ -195,6 +206,10 @@
       if (!q.has(control.key)) continue;
       const x = Number(q.get(control.key));
       if (Number.isFinite(x)) setControl(control, x);
+    }
+    for (const o of DATA.aero_options) {
+      const v = q.get(`aero.${o.key}`);
+      if (v !== null && o.values.some(c => c.spelling === v)) setOption(o.key, v);
     }
   }
 
@@ -230,6 +245,9 @@
         // A value left at the old configuration's own moves to the new one's.
         for (const control of CONTROLS) {
           if (state.values[control.key] === control.start(before)) setControl(control, control.start(after));
+        }
+        for (const o of DATA.aero_options) {
+          if (state.aero[o.key] === ownOption(before, o.key)) setOption(o.key, ownOption(after, o.key));
         }
         state.configuration = c.name;
         description.textContent = after.description;
@@ -277,11 +295,20 @@
     const compute = el('button', {type: 'button', class: 'pw-compute', text: 'Compute',
       onclick: () => { state.form = form.value; changed(); }});
     const formBox = el('div', {class: 'pw-form-box'}, [el('label', {text: 'Model form beside the single mode: '}), form, compute]);
+    // DeLaurier's options of the configuration flown, each a select of the model's own values.
+    const aeroBox = el('fieldset', {class: 'pw-aero-options'}, [el('legend', {text: 'Aerodynamic options'})]);
+    for (const o of DATA.aero_options) {
+      const select = el('select', {class: 'pw-form', 'aria-label': o.key, 'data-option': o.key},
+        o.values.map(v => el('option', {value: v.spelling, text: v.spelling, title: v.meaning})));
+      select.addEventListener('change', () => { state.aero[o.key] = select.value; changed(); });
+      boxes[`aero.${o.key}`] = select;
+      aeroBox.appendChild(el('label', {class: 'pw-option'}, [el('code', {text: o.key}), ' ', select]));
+    }
     const exportButton = el('button', {type: 'button', class: 'pw-export', text: 'Export this point (JSON)',
       onclick: () => exportPoint()});
     const link = el('button', {type: 'button', class: 'pw-link', text: 'Copy the permalink',
       onclick: () => copyText(location.href, link)});
-    return el('div', {class: 'pw-controls'}, [configurationBox, grid, formBox,
+    return el('div', {class: 'pw-controls'}, [configurationBox, grid, aeroBox, formBox,
       el('div', {class: 'pw-actions'}, [reset, exportButton, link])]);
   }
 

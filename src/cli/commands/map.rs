@@ -12,7 +12,7 @@ use piezowing_replication::model::error::{Error, Result};
 
 use super::answer::answer;
 use super::request::{configuration, inputs};
-use crate::{ConfigArgs, InputArgs};
+use crate::{ConfigArgs, InputArgs, MapArgs};
 
 /// The map's grid and model as given on the command line.
 pub struct Grid {
@@ -24,6 +24,21 @@ pub struct Grid {
     pub model: String,
     pub out: Option<PathBuf>,
     pub stem: String,
+}
+
+/// `piezowing map` from its parsed arguments.
+pub fn run_args(json: bool, a: MapArgs) -> Result<()> {
+    let grid = Grid {
+        frequency: (a.from, a.to, a.frequencies),
+        voltage: (a.from_voltage, a.to_voltage, a.voltages),
+        speed: a.speed,
+        theta_a_deg: a.theta_a_deg,
+        aero_variant: a.aero_variant,
+        model: a.model,
+        out: a.out,
+        stem: a.stem,
+    };
+    run(json, &a.inputs, &a.config, grid)
 }
 
 /// `single` (or `cubic`, the same), `exact` or `exact:LINKS`.

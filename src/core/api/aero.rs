@@ -8,7 +8,7 @@ use piezowing_model::aero::options::AeroOptions;
 use piezowing_model::aero::point::{aero_point, AeroPoint, OperatingPoint};
 use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::steady::steady_result;
-use piezowing_model::verdict::amplitude_checks;
+use piezowing_model::structure::verdict::amplitude_checks;
 
 use crate::api::{enforce, load, Configuration, Damping, Inputs, Loaded, Provenance, Settled};
 use crate::context::wing_aerodynamics;

@@ -6,7 +6,7 @@ use serde::Serialize;
 use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::frequency_point::{frequency_point, FrequencyPoint};
 use piezowing_model::structure::options::StructuralOptions;
-use piezowing_model::verdict::form_disagreement;
+use piezowing_model::structure::verdict::form_disagreement;
 
 use crate::api::{enforce, load, Configuration, Inputs, Provenance};
 use crate::inputs::figures::MAX_FREQUENCY_POINTS;

@@ -10,7 +10,7 @@ use piezowing_model::error::Result;
 use piezowing_model::structure::galerkin::GalerkinCoefficients;
 use piezowing_model::structure::options::StructuralOptions;
 use piezowing_model::structure::steady::{steady_result, SteadyResult};
-use piezowing_model::verdict::form_disagreement;
+use piezowing_model::structure::verdict::form_disagreement;
 
 use crate::api::{enforce, load, Configuration, Inputs, Provenance, Settled};
 use crate::model_forms::{form_answer, FormAnswer, ModelForm};

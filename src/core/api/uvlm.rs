@@ -8,8 +8,8 @@ use serde::Serialize;
 use piezowing_model::aero::flight::grams_force;
 use piezowing_model::aero::uvlm::{UvlmResult, UvlmSettings};
 use piezowing_model::error::{Error, Result};
+use piezowing_model::structure::verdict::{structural_verdict, StructuralPoint};
 use piezowing_model::validity::Validity;
-use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
 use crate::api::{enforce, load, Configuration, Inputs, Provenance, Settled};
 use crate::uvlm::{answer, bending_answer, drive_hz, lattice_air_ratio, pair_case};

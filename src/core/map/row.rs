@@ -13,8 +13,8 @@ use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::sweep::{
     disagree, sweep_folds, sweep_jumps, sweep_up_down, SweepStep,
 };
+use piezowing_model::structure::verdict::{form_disagreement, structural_verdict, StructuralPoint};
 use piezowing_model::validity::{Check, COEXISTING};
-use piezowing_model::verdict::{form_disagreement, structural_verdict, StructuralPoint};
 
 use super::{
     CellAero, CellValues, ExactCell, FoldLine, FoldSource, JumpPair, MapCell, MapRow,

@@ -11,8 +11,8 @@ use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::mms::{self, Branch};
 use piezowing_model::structure::options::AmplitudeSource;
 use piezowing_model::structure::steady::steady_result;
+use piezowing_model::structure::verdict::{structural_verdict, StructuralPoint};
 use piezowing_model::validity::{Validity, COEXISTING, MMS_DETUNING, MMS_NONLINEAR_SHIFT};
-use piezowing_model::verdict::{structural_verdict, StructuralPoint};
 
 use crate::context::wing_aerodynamics;
 use crate::inputs::case::{validate_case, CaseFile};

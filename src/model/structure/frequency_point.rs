@@ -9,8 +9,8 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::structure::mms;
 use crate::structure::model::StructuralModel;
+use crate::structure::verdict::{structural_verdict, StructuralPoint};
 use crate::validity::{Validity, COEXISTING, MMS_DETUNING, MMS_NONLINEAR_SHIFT};
-use crate::verdict::{structural_verdict, StructuralPoint};
 
 /// One multiple-scales solution at one frequency.
 #[derive(Debug, Clone, PartialEq, Serialize)]

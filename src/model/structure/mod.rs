@@ -18,6 +18,7 @@
 //! | [`sweep`] | stepped-sine sweeps up and down, and their jumps (hysteresis) |
 //! | [`variational`] | the derivatives of Eq. (11) for the variational equations |
 //! | [`exact`] | the geometrically exact wing: a link chain with exact kinematics (beyond the paper) |
+//! | [`verdict`] | the verdict of a structural answer in any model form, and the disagreement of two forms |
 
 pub mod beam;
 pub mod calibrate;
@@ -37,3 +38,4 @@ pub mod section;
 pub mod steady;
 pub mod sweep;
 pub mod variational;
+pub mod verdict;

@@ -11,11 +11,11 @@ use crate::numerics::dopri5::ModalState;
 use crate::structure::mms::{self, Branch, Ordering};
 use crate::structure::model::StructuralModel;
 use crate::structure::options::AmplitudeSource;
+use crate::structure::verdict::{structural_verdict, StructuralPoint};
 use crate::validity::{
     Validity, COEXISTING, MMS_DETUNING, MMS_DETUNING_LIMIT, MMS_INTEGRATION_DISAGREEMENT_LIMIT,
     MMS_NONLINEAR_SHIFT, MMS_NONLINEAR_SHIFT_LIMIT, MMS_VS_INTEGRATION,
 };
-use crate::verdict::{structural_verdict, StructuralPoint};
 
 choice! {
     /// The method an amplitude came from.

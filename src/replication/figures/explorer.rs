@@ -1,21 +1,21 @@
 //! The inputs of the book's explorer (chapter "Explore the wing"): both wing configurations as
 //! this run resolved them — the validated SI values, the options, the damping (the calibrated
-//! ζ of `paper` with its fit), the aerodynamic configuration named like each — the rules of the
-//! keys the explorer changes, and the presentation settings of `explorer.toml`, written as
+//! ζ of `paper` with its fit), the aerodynamic configuration named like each — the aerodynamic
+//! options a reader may change, and the presentation settings of `explorer.toml`, written as
 //! `book/src/explorer/configurations.js`. The WebAssembly module reads them back with the same
 //! types ([`piezowing_core::api::explore::schema`]), so the explorer starts from exactly these values.
 
 use piezowing_core::api::explore::schema::{
-    AeroConfiguration, Configuration, Damping, DampingCalibration, ExplorerData, InputRules, Rule,
-    SCHEMA_VERSION,
+    AeroConfiguration, ChoiceText, Configuration, Damping, DampingCalibration, ExplorerData,
+    OptionChoices, SCHEMA_VERSION,
 };
+use piezowing_model::aero::options::AeroOptions;
 use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::model::DriveFrequency;
 
 use crate::product::Product;
 use piezowing_core::context::{Context, CONFIGURATIONS};
 use piezowing_core::inputs::explorer::load_presentation;
-use piezowing_core::inputs::quantity::{envelope, Rule as FileRule};
 use piezowing_core::resolve::ResolvedVariant;
 
 /// The file the explorer's page loads before the module.
@@ -24,15 +24,21 @@ pub const SCRIPT_NAME: &str = "configurations";
 /// The global the script sets.
 pub const SCRIPT_GLOBAL: &str = "PIEZOWING_EXPLORER_DATA";
 
-fn rule(r: &FileRule) -> Rule {
-    Rule {
-        unit: r.unit.into(),
-        min: r.min,
-        min_exclusive: r.min_exclusive,
-        max: r.max,
-        plausible: r.plausible,
-        reason: r.reason.into(),
-    }
+/// Every aerodynamic option with its values and meanings, from the model's own lists.
+fn aero_options() -> Vec<OptionChoices> {
+    AeroOptions::catalogue()
+        .into_iter()
+        .map(|(key, values)| OptionChoices {
+            key: key.into(),
+            values: values
+                .into_iter()
+                .map(|(spelling, meaning)| ChoiceText {
+                    spelling: spelling.into(),
+                    meaning: meaning.into(),
+                })
+                .collect(),
+        })
+        .collect()
 }
 
 fn damping(v: &ResolvedVariant) -> Damping {
@@ -112,15 +118,7 @@ pub fn explorer_data(ctx: &Context) -> Result<ExplorerData> {
         ],
         title: wing.title.clone(),
         configurations,
-        rules: InputRules {
-            drive_frequency: rule(&envelope::FREQUENCY),
-            piezo_length: rule(&envelope::LENGTH),
-            substrate_thickness: rule(&envelope::THICKNESS),
-            voltage: rule(&envelope::VOLTAGE),
-            flight_speed: rule(&envelope::FLIGHT_SPEED),
-            theta_a: rule(&envelope::ANGLE),
-            damping_ratio: rule(&envelope::DAMPING_RATIO),
-        },
+        aero_options: aero_options(),
         presentation: load_presentation(&ctx.inputs.source.read("explorer.toml")?)?,
     })
 }

@@ -3,6 +3,8 @@
 //! `--voltage`, `--speed`, `--theta-a-deg`, `--damping-ratio`). The rules those options pass
 //! are the core's own, applied when the inputs are loaded: the explorer checks nothing itself.
 
+use std::collections::BTreeMap;
+
 use serde::{Deserialize, Serialize};
 
 use piezowing_model::error::{Error, Result};
@@ -42,6 +44,10 @@ pub struct ExploreRequest {
     /// (`--model`); the lift flies on its tip.
     #[serde(default)]
     pub form: Option<String>,
+    /// Aerodynamic options (key under `options` → spelling) of the configuration flown; one
+    /// that differs from the file's is `--set aero.variants.NAME.options.KEY=VALUE`.
+    #[serde(default)]
+    pub aero_options: BTreeMap<String, String>,
 }
 
 /// A value of the wing file the page changes: the request's value, the configuration's own,
@@ -142,11 +148,20 @@ pub fn settle<'a>(data: &'a ExplorerData, r: &ExploreRequest) -> Result<Settled<
             start: b.substrate.width_m,
         },
     ];
-    let sets = values
+    let mut sets: Vec<String> = values
         .iter()
         .filter(|v| v.value != v.start)
         .map(|v| format!("{}={}", v.key, v.value))
         .collect();
+    // The aerodynamic configuration flown: the one named, else the configuration's own.
+    let flown = r.aero_variant.as_deref().unwrap_or(&c.aero.name);
+    let own = c.aero.options.spellings();
+    for (key, value) in &r.aero_options {
+        let unchanged = flown == c.aero.name && own.iter().any(|(k, v)| k == key && v == value);
+        if !unchanged {
+            sets.push(format!("aero.variants.{flown}.options.{key}={value}"));
+        }
+    }
     let damping_ratio = number("damping ratio", r.damping_ratio, "1")?;
     let theta_a_deg = number("theta_a", r.theta_a_deg, "deg")?;
     let flight_speed_m_s = number("flight speed", r.flight_speed_m_s, "m/s")?;

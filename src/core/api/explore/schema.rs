@@ -1,6 +1,6 @@
 //! What the explorer starts from: the configurations of `data/params/wing.toml` as the pipeline
 //! resolved them (the validated SI values, the options, the settled damping, the aerodynamic
-//! configuration flown on each), the rules of the inputs it lets a reader change, and the
+//! configuration flown on each), the aerodynamic options a reader may change, and the
 //! presentation settings of `data/params/explorer.toml`. The pipeline writes this as JSON into
 //! `book/src/explorer/configurations.js` (registry entry `explorer`); the WebAssembly module
 //! reads it back with the same types, so no value is typed twice.
@@ -14,7 +14,7 @@ use piezowing_model::structure::beam::Beam;
 use piezowing_model::structure::options::StructuralOptions;
 
 /// The version of this schema; the module refuses data of another version.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// Everything the explorer starts from.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -27,8 +27,9 @@ pub struct ExplorerData {
     pub title: String,
     /// The structural configurations, `paper` first.
     pub configurations: Vec<Configuration>,
-    /// The rules of the parameter-file keys the explorer changes (`--set`).
-    pub rules: InputRules,
+    /// The aerodynamic options a reader may change, each with its values and their meanings
+    /// (`--set aero.variants.NAME.options.KEY=VALUE`).
+    pub aero_options: Vec<OptionChoices>,
     pub presentation: Presentation,
 }
 
@@ -96,39 +97,21 @@ pub struct AeroConfiguration {
     pub theta_a_deg: f64,
 }
 
-/// A rule of one parameter-file key: an error outside [min, max] (min itself too when
-/// `min_exclusive`), a warning outside the plausible range.
+/// One option of a configuration's aerodynamics and the values it takes.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct Rule {
-    /// The SI unit of the key.
-    pub unit: String,
-    pub min: f64,
-    pub min_exclusive: bool,
-    pub max: f64,
-    pub plausible: (f64, f64),
-    /// Where the bounds come from.
-    pub reason: String,
+pub struct OptionChoices {
+    /// The option's key under `options` (`span_model`).
+    pub key: String,
+    pub values: Vec<ChoiceText>,
 }
 
-/// The rules of the keys the explorer sets, the same the parameter files are checked by.
+/// One value of an option: its spelling in the files and a sentence of meaning.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct InputRules {
-    /// `drive.frequency` (Hz).
-    pub drive_frequency: Rule,
-    /// `structure.piezo.length` (m); also at most the substrate length minus the piezo start.
-    pub piezo_length: Rule,
-    /// `structure.substrate.thickness` (m).
-    pub substrate_thickness: Rule,
-    /// `drive.voltages` (V), which `--voltage` sets.
-    pub voltage: Rule,
-    /// `aero.operating.flight_speed` (m/s), which `--speed` sets.
-    pub flight_speed: Rule,
-    /// `aero.operating.theta_a` (rad), which `--theta-a-deg` sets.
-    pub theta_a: Rule,
-    /// A stated damping ratio (1), the rule of `--damping-ratio`.
-    pub damping_ratio: Rule,
+pub struct ChoiceText {
+    pub spelling: String,
+    pub meaning: String,
 }
 
 /// The range and step of one slider, in the unit its key names.

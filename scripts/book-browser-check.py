@@ -25,7 +25,7 @@ Per chapter and width it asserts:
 On the first page it also asserts that the counts it shows (`<span class="count">`) are those
 that `data/headline.csv` implies (--headline), and that they are within the first screen.
 
-Usage: book-check.py --src book/src --html book/book [--headline data/headline.csv]
+Usage: book-browser-check.py --src book/src --html book/book [--headline data/headline.csv]
                      [--widths 1280,800] [--chromium PATH]
 Prints one PASS/FAIL line per chapter and width, and exits 1 if any fails.
 """

@@ -16,7 +16,7 @@ mdBook 0.5 exits 0 in several broken situations, so `make book` runs this after 
 5. the bibliography (bibliography.md) has at least MIN_LINKED_WORKS entries with a DOI or a
    stable link, and every entry (`<a id="…">`) is cited from some other page.
 
-Usage: check-book.py --src book/src --html book/book/html [--log build.log]
+Usage: book-static-check.py --src book/src --html book/book/html [--log build.log]
 Prints one line per problem and a summary; exits 1 if there is any problem.
 """
 
