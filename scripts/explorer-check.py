@@ -102,7 +102,9 @@ window.__pwCheck = {
     const response = ok && ok.response.ok ? ok.response.ok : null;
     return {
       values, state: root.dataset.state, inputs: JSON.parse(root.dataset.inputs || 'null'),
-      error: reply && reply.error ? reply.error : null,
+      error: reply && reply.error ? reply.error.message : null,
+      errorKind: reply && reply.error ? reply.error.kind : null,
+      href: location.href,
       messages: Array.from(root.querySelectorAll('.pw-messages p')).map(p => p.textContent),
       response: response ? {frequencies_hz: response.frequencies_hz, branches: response.branches} : null,
       drawn: root.querySelector('canvas').dataset.drawn, redraws: root.dataset.redraws,
@@ -419,6 +421,8 @@ def bad_input_agrees(point, seen, binary, failures):
     if seen["state"] != "error" or not seen["error"]:
         failures.append(f"the page accepted a bad input (state {seen['state']!r})")
         return
+    if seen.get("errorKind") != "input":
+        failures.append(f"the page's error is of kind {seen.get('errorKind')!r}, not input (the command line's exit 2)")
     # The command for the same inputs, built as the page builds it (the page shows none).
     inputs = seen["inputs"]
     argv = ["--variant", inputs["configuration"]]
@@ -534,6 +538,20 @@ def main():
                     print(f"    - … and {len(failures) - 20} more")
             else:
                 print(f"explorer-check: PASS {point['what']}: {detail}")
+        # The permalink: the address after a change opens, in a new tab, the same numbers.
+        changed = page.evaluate(f"__pwCheck.apply({json.dumps(dict(POINTS[4]))})")
+        other = Page(browser, 1280, 900)
+        other.open(changed["href"])
+        other.evaluate(PAGE_JS)
+        other.evaluate("__pwCheck.ready()")
+        restored = other.evaluate("__pwCheck.collect()")
+        differ = sorted(k for k in set(changed["values"]) | set(restored["values"])
+                        if changed["values"].get(k, {}).get("value") != restored["values"].get(k, {}).get("value"))
+        if "#explore?" not in changed["href"] or differ:
+            n_failed += 1
+            print(f"explorer-check: FAIL the permalink {changed['href'][-160:]} restores other numbers: {', '.join(differ[:10])}")
+        else:
+            print(f"explorer-check: PASS the permalink restores all {len(restored['values'])} shown values")
         if args.screenshots:
             os.makedirs(args.screenshots, exist_ok=True)
             page.evaluate(f"__pwCheck.apply({json.dumps(dict(POINTS[4]))})")

@@ -9,7 +9,9 @@ use piezowing_model::aero::point::{aero_point, AeroPoint, OperatingPoint};
 use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::steady::steady_result;
 use piezowing_model::structure::verdict::amplitude_checks;
+use piezowing_model::validity::Check;
 
+use crate::api::structure::StructureAnswer;
 use crate::api::{enforce, load, Configuration, Damping, Inputs, Loaded, Provenance, Settled};
 use crate::context::wing_aerodynamics;
 use crate::inputs::aero::AeroVariantSpec;
@@ -59,18 +61,30 @@ pub struct AeroAnswer {
 }
 
 /// A question's inputs loaded, its aerodynamic configuration chosen and its structural one
-/// settled: what [`aero`] and [`aero_curve`] fly on.
-struct Prepared {
-    loaded: Loaded,
-    name: String,
-    spec: AeroVariantSpec,
-    settled: Settled,
+/// settled: what [`aero`] and [`aero_curve`] fly on, and what a caller asking several
+/// questions of one request (the explorer) settles once.
+pub struct Flight {
+    pub loaded: Loaded,
+    /// The `[aero.variants.NAME]` flown.
+    pub name: String,
+    pub spec: AeroVariantSpec,
+    /// The structural configuration it flies on, its damping settled.
+    pub settled: Settled,
     explicit_tip: Option<f64>,
+}
+
+/// One motion flown: the voltage of its structural solution (none for explicit kinematics),
+/// its tip amplitude (m) and the checks the aerodynamics inherit from it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Motion {
+    pub voltage_v: Option<f64>,
+    pub tip_amplitude_m: f64,
+    pub checks: Vec<Check>,
 }
 
 /// Check the request, load its inputs, choose its aerodynamic configuration (named like the
 /// structural one unless `--aero-variant` names it) and settle the structure it flies on.
-fn prepare(request: &AeroRequest) -> Result<Prepared> {
+pub fn prepare(request: &AeroRequest) -> Result<Flight> {
     let explicit_tip = match request.kinematics {
         Kinematics::Explicit { tip_amplitude_m } => {
             Some(flags::checked("--tip-amplitude", tip_amplitude_m)?.0)
@@ -120,7 +134,7 @@ fn prepare(request: &AeroRequest) -> Result<Prepared> {
         configuration.damping = Damping::KeepUnchanged;
     }
     let settled = loaded.resolve(&configuration, &spec.structure)?;
-    Ok(Prepared {
+    Ok(Flight {
         loaded,
         name,
         spec,
@@ -129,60 +143,105 @@ fn prepare(request: &AeroRequest) -> Result<Prepared> {
     })
 }
 
+/// The motions a request flies: the explicit tip; else at each voltage the better form's tip
+/// with its verdict (`--model`), or the single mode's steady tip with its checks.
+pub fn motions(request: &AeroRequest, flight: &Flight) -> Result<Vec<Motion>> {
+    let model = &flight.settled.variant.model;
+    if let Some(tip) = flight.explicit_tip {
+        return Ok(vec![Motion {
+            voltage_v: None,
+            tip_amplitude_m: tip,
+            checks: amplitude_checks(model, tip),
+        }]);
+    }
+    let voltages = &flight.loaded.case.drive.voltages_v;
+    if let Some(f) = form_answer(model, request.form, voltages)? {
+        return Ok(f
+            .results
+            .iter()
+            .map(|r| Motion {
+                voltage_v: Some(r.voltage_v),
+                tip_amplitude_m: r.tip_amplitude_m,
+                checks: r.validity.checks.clone(),
+            })
+            .collect());
+    }
+    voltages
+        .iter()
+        .map(|&v| {
+            let r = steady_result(model, v).map_err(|e| {
+                e.context(format!(
+                    "structure `{}` at {v} V",
+                    flight.settled.variant.name
+                ))
+            })?;
+            Ok(Motion {
+                voltage_v: Some(v),
+                tip_amplitude_m: r.tip_amplitude_m,
+                checks: r.validity.checks,
+            })
+        })
+        .collect()
+}
+
+/// The motions of a structure answer, as [`motions`] finds them for the same request: the
+/// better form's results where it has them, else the single mode's.
+pub fn motions_of(answer: &StructureAnswer) -> Vec<Motion> {
+    match &answer.model_form {
+        Some(f) => f
+            .results
+            .iter()
+            .map(|r| Motion {
+                voltage_v: Some(r.voltage_v),
+                tip_amplitude_m: r.tip_amplitude_m,
+                checks: r.validity.checks.clone(),
+            })
+            .collect(),
+        None => answer
+            .results
+            .iter()
+            .map(|r| Motion {
+                voltage_v: Some(r.voltage_v),
+                tip_amplitude_m: r.tip_amplitude_m,
+                checks: r.validity.checks.clone(),
+            })
+            .collect(),
+    }
+}
+
 /// Answer the question (Eqs. 24–28 on Eq. 14's motion).
 pub fn aero(request: &AeroRequest) -> Result<AeroAnswer> {
-    let Prepared {
-        loaded,
-        name,
-        spec,
-        settled,
-        explicit_tip,
-    } = prepare(request)?;
-    let case = &loaded.case;
+    let flight = prepare(request)?;
+    let motions = motions(request, &flight)?;
+    fly(request, &flight, &motions)
+}
+
+/// Lift, thrust and payload of `flight` on each of `motions` at the file's operating point.
+pub fn fly(request: &AeroRequest, flight: &Flight, motions: &[Motion]) -> Result<AeroAnswer> {
+    let case = &flight.loaded.case;
     let aero = case.aero()?;
-    let model = &settled.variant.model;
-    let wing = wing_aerodynamics(case, &settled.variant, spec.options)?;
+    let wing = wing_aerodynamics(case, &flight.settled.variant, flight.spec.options)?;
     let operating = |tip: f64| OperatingPoint {
         speed_m_s: aero.operating.flight_speed_m_s,
         theta_a_rad: aero.operating.theta_a_rad,
         tip_amplitude_m: tip,
     };
     let mut results = vec![];
-    let mut point = |voltage: Option<f64>, tip: f64, structural: &[_]| -> Result<()> {
+    for m in motions {
         let p = aero_point(
             &wing,
-            &operating(tip),
-            voltage,
-            structural,
+            &operating(m.tip_amplitude_m),
+            m.voltage_v,
+            &m.checks,
             case.length_m(),
             case.pair_weight_g(),
         )?;
         enforce(
             request.configuration.strict,
-            &format!("aerodynamics `{name}`"),
+            &format!("aerodynamics `{}`", flight.name),
             &p.validity,
         )?;
         results.push(p);
-        Ok(())
-    };
-    match explicit_tip {
-        Some(tip) => point(None, tip, &amplitude_checks(model, tip))?,
-        None => match form_answer(model, request.form, &case.drive.voltages_v)? {
-            // The better form's tip, its verdict the form's convergence check.
-            Some(f) => {
-                for r in &f.results {
-                    point(Some(r.voltage_v), r.tip_amplitude_m, &r.validity.checks)?;
-                }
-            }
-            None => {
-                for &v in &case.drive.voltages_v {
-                    let r = steady_result(model, v).map_err(|e| {
-                        e.context(format!("structure `{}` at {v} V", settled.variant.name))
-                    })?;
-                    point(Some(v), r.tip_amplitude_m, &r.validity.checks)?;
-                }
-            }
-        },
     }
     let model_form = (request.form != ModelForm::Single).then(|| {
         format!(
@@ -191,11 +250,11 @@ pub fn aero(request: &AeroRequest) -> Result<AeroAnswer> {
         )
     });
     Ok(AeroAnswer {
-        provenance: loaded.provenance(&settled),
-        variant: settled.variant.name.clone(),
-        options: spec.options,
-        aero_variant: name.clone(),
-        structure_variant: spec.structure.clone(),
+        provenance: flight.loaded.provenance(&flight.settled),
+        variant: flight.settled.variant.name.clone(),
+        options: flight.spec.options,
+        aero_variant: flight.name.clone(),
+        structure_variant: flight.spec.structure.clone(),
         speed_m_s: aero.operating.flight_speed_m_s,
         theta_a_deg: aero.operating.theta_a_rad.to_degrees(),
         model_form,
@@ -225,28 +284,17 @@ pub struct AeroCurve {
     pub points: Vec<AeroPoint>,
 }
 
-/// The curve of `request` along `axis` at `values` (m/s or deg): the same flight as [`aero`]
-/// (Eqs. 24–28), one operating value changed per point.
-pub fn aero_curve(request: &AeroRequest, axis: CurveAxis, values: &[f64]) -> Result<AeroCurve> {
-    let p = prepare(request)?;
-    let case = &p.loaded.case;
+/// The curve along `axis` at `values` (m/s or deg) on one motion: the same flight as
+/// [`aero`] (Eqs. 24–28), one operating value changed per point.
+pub fn aero_curve(
+    flight: &Flight,
+    motion: &Motion,
+    axis: CurveAxis,
+    values: &[f64],
+) -> Result<AeroCurve> {
+    let case = &flight.loaded.case;
     let aero = case.aero()?;
-    let model = &p.settled.variant.model;
-    let wing = wing_aerodynamics(case, &p.settled.variant, p.spec.options)?;
-    let voltage = case.drive.voltages_v[0];
-    let (voltage, tip, structural) = match (p.explicit_tip, request.form) {
-        (Some(tip), _) => (None, tip, amplitude_checks(model, tip)),
-        (None, ModelForm::Single) => {
-            let r = steady_result(model, voltage)?;
-            (Some(voltage), r.tip_amplitude_m, r.validity.checks)
-        }
-        (None, form) => {
-            let f = form_answer(model, form, &[voltage])?
-                .ok_or_else(|| Error::invalid("--model", form.spelling(), "answers no voltage"))?;
-            let r = &f.results[0];
-            (Some(voltage), r.tip_amplitude_m, r.validity.checks.clone())
-        }
-    };
+    let wing = wing_aerodynamics(case, &flight.settled.variant, flight.spec.options)?;
     let (speed, theta) = (aero.operating.flight_speed_m_s, aero.operating.theta_a_rad);
     let points = values
         .iter()
@@ -260,10 +308,10 @@ pub fn aero_curve(request: &AeroRequest, axis: CurveAxis, values: &[f64]) -> Res
                 &OperatingPoint {
                     speed_m_s,
                     theta_a_rad,
-                    tip_amplitude_m: tip,
+                    tip_amplitude_m: motion.tip_amplitude_m,
                 },
-                voltage,
-                &structural,
+                motion.voltage_v,
+                &motion.checks,
                 case.length_m(),
                 case.pair_weight_g(),
             )
@@ -271,7 +319,7 @@ pub fn aero_curve(request: &AeroRequest, axis: CurveAxis, values: &[f64]) -> Res
         .collect::<Result<_>>()?;
     Ok(AeroCurve {
         axis,
-        aero_variant: p.name,
+        aero_variant: flight.name.clone(),
         held: match axis {
             CurveAxis::SpeedMS => theta.to_degrees(),
             CurveAxis::ThetaADeg => speed,

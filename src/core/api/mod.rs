@@ -1,9 +1,8 @@
 //! One question, one function: a typed request in (where the inputs come from, which
 //! configuration, how its damping is settled), a typed, serialisable result with its validity
-//! out. The command line and the figure registry call these and only print or serialise what
-//! they return; the explorer calls the same model functions underneath
-//! ([`piezowing_model::aero::point`], [`piezowing_model::structure::frequency_point`],
-//! [`piezowing_model::structure::steady`]).
+//! out. The command line, the figure registry and the book's explorer call these and only
+//! print or serialise what they return; the explorer's redraw ([`explore`]) asks the same
+//! questions its printed command lines ask.
 //!
 //! | file | question |
 //! |---|---|
@@ -14,6 +13,7 @@
 //! | [`design`] | a redesign of the unimorph and wing for a target flapping angle |
 //! | [`keys`] | every key a `--set` may change, with its unit, rule and value |
 //! | [`document`] | the JSON document of every answer, and of every error |
+//! | [`explore`] | one redraw of the book's explorer: the questions above for the page's inputs |
 
 pub mod aero;
 pub mod design;

@@ -8,7 +8,7 @@ use piezowing_model::structure::frequency_point::{frequency_point, FrequencyPoin
 use piezowing_model::structure::options::StructuralOptions;
 use piezowing_model::structure::verdict::form_disagreement;
 
-use crate::api::{enforce, load, Configuration, Inputs, Provenance};
+use crate::api::{enforce, load, Configuration, Inputs, Loaded, Provenance, Settled};
 use crate::inputs::figures::MAX_FREQUENCY_POINTS;
 use crate::inputs::flags;
 use crate::inputs::quantity::Checker;
@@ -98,10 +98,22 @@ fn add_disagreement(results: &mut [FrequencyPoint], form: &FormResponse) {
 /// Answer the question; `progress(total)` is called once per point, `total` the number of
 /// points of the run.
 pub fn response(request: &ResponseRequest, progress: &dyn Fn(usize)) -> Result<ResponseAnswer> {
-    let frequencies = grid(request.from_hz, request.to_hz, request.points)?;
+    grid(request.from_hz, request.to_hz, request.points)?;
     let loaded = load(&request.inputs)?;
+    let settled = loaded.resolve(&request.configuration, request.configuration.name())?;
+    response_settled(&loaded, &settled, request, progress)
+}
+
+/// The same on inputs already loaded and a configuration already settled (`settled` is the
+/// request's configuration resolved from `loaded`).
+pub fn response_settled(
+    loaded: &Loaded,
+    settled: &Settled,
+    request: &ResponseRequest,
+    progress: &dyn Fn(usize),
+) -> Result<ResponseAnswer> {
+    let frequencies = grid(request.from_hz, request.to_hz, request.points)?;
     let name = request.configuration.name();
-    let settled = loaded.resolve(&request.configuration, name)?;
     let m = &settled.variant.model;
     m.check_damping()?;
     let mut results = vec![];
@@ -142,7 +154,7 @@ pub fn response(request: &ResponseRequest, progress: &dyn Fn(usize)) -> Result<R
     }
     Ok(ResponseAnswer {
         model_form,
-        provenance: loaded.provenance(&settled),
+        provenance: loaded.provenance(settled),
         variant: name.to_string(),
         options: m.options,
         model: ResponseModel {

@@ -12,7 +12,7 @@ use piezowing_model::structure::options::StructuralOptions;
 use piezowing_model::structure::steady::{steady_result, SteadyResult};
 use piezowing_model::structure::verdict::form_disagreement;
 
-use crate::api::{enforce, load, Configuration, Inputs, Provenance, Settled};
+use crate::api::{enforce, load, Configuration, Inputs, Loaded, Provenance, Settled};
 use crate::model_forms::{form_answer, FormAnswer, ModelForm};
 use crate::resolve::DampingOrigin;
 
@@ -72,8 +72,18 @@ pub fn model_summary(title: &str, settled: &Settled) -> ModelSummary {
 /// Answer the question (Eqs. 11, 13, 14 at each voltage).
 pub fn structure(request: &StructureRequest) -> Result<StructureAnswer> {
     let loaded = load(&request.inputs)?;
+    let settled = loaded.resolve(&request.configuration, request.configuration.name())?;
+    structure_settled(&loaded, &settled, request)
+}
+
+/// The same on inputs already loaded and a configuration already settled (`settled` is the
+/// request's configuration resolved from `loaded`).
+pub fn structure_settled(
+    loaded: &Loaded,
+    settled: &Settled,
+    request: &StructureRequest,
+) -> Result<StructureAnswer> {
     let name = request.configuration.name();
-    let settled = loaded.resolve(&request.configuration, name)?;
     let model = &settled.variant.model;
     let voltages = &loaded.case.drive.voltages_v;
     let mut results = vec![];
@@ -107,10 +117,10 @@ pub fn structure(request: &StructureRequest) -> Result<StructureAnswer> {
     }
     Ok(StructureAnswer {
         model_form,
-        provenance: loaded.provenance(&settled),
+        provenance: loaded.provenance(settled),
         variant: name.to_string(),
         options: model.options,
-        model: model_summary(&loaded.case.title, &settled),
+        model: model_summary(&loaded.case.title, settled),
         results,
     })
 }

@@ -23,11 +23,12 @@ use piezowing_model::structure::model::StructuralModel;
 use piezowing_model::structure::steady::SteadyResult;
 use piezowing_model::validity::{check_descriptions, CheckDescription, MMS_DETUNING_LIMIT};
 
-use crate::api::aero::{aero, aero_curve, AeroCurve, AeroRequest, CurveAxis, Kinematics};
+use crate::api::aero::{
+    aero_curve, fly, motions_of, prepare, AeroCurve, AeroRequest, CurveAxis, Kinematics,
+};
 use crate::api::document::ErrorBody;
-use crate::api::load;
-use crate::api::response::{response as frequency_response, ResponseRequest};
-use crate::api::structure::{structure, StructureRequest};
+use crate::api::response::{response_settled, ResponseRequest};
+use crate::api::structure::{structure_settled, StructureRequest};
 use crate::model_forms::FormAnswer;
 use crate::resolve::DampingOrigin;
 
@@ -210,23 +211,6 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
     let s = settle(data, request)?;
     let name = &s.configuration.name;
     let settling = s.settling();
-    // Every value checked once, with the aerodynamic flags too, before any panel computes.
-    let loaded = load(&s.inputs(Subcommand::Aero))?;
-    let settled = loaded.resolve(&settling, name)?;
-    let model = &settled.variant.model;
-    let framing = &data.presentation.frequency_response;
-    let answer = structure(&StructureRequest {
-        inputs: s.inputs(Subcommand::Structure),
-        configuration: settling.clone(),
-        form: s.form,
-    });
-    let (steady, model_form) = match answer {
-        Ok(mut a) => (Panel::Ok(a.results.remove(0)), a.model_form.map(Panel::Ok)),
-        Err(e) => (
-            Panel::of(Err(e.clone())),
-            (!s.form.is_single()).then(|| Panel::of(Err(e))),
-        ),
-    };
     let aero_request = AeroRequest {
         inputs: s.inputs(Subcommand::Aero),
         configuration: settling.clone(),
@@ -234,44 +218,76 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
         kinematics: Kinematics::Structural,
         form: s.form,
     };
-    let aero_panel = Panel::of(aero(&aero_request).and_then(|mut a| {
-        let spec = loaded
-            .case
-            .aero()?
-            .variant(&a.aero_variant, &loaded.case.file)?;
-        let point = a.results.remove(0);
-        Ok(AeroResult {
-            description: spec.description.clone(),
-            span_integral: a.options.span_integral.meaning().to_string(),
-            speed_m_s: a.speed_m_s,
-            theta_a_deg: a.theta_a_deg,
-            pair_lift_n: 2.0 * point.lift_n,
-            pair_lift_g: 2.0 * point.lift_g,
-            pair_thrust_n: 2.0 * point.thrust_n,
-            model_form: a.model_form,
-            aero_variant: a.aero_variant,
-            point,
-        })
-    }));
+    // Every value checked and the configuration settled once, with the aerodynamic flags too,
+    // before any panel computes; every panel asks its question on them.
+    let flight = prepare(&aero_request)?;
+    let (loaded, settled) = (&flight.loaded, &flight.settled);
+    let model = &settled.variant.model;
+    let framing = &data.presentation.frequency_response;
+    let structure = structure_settled(
+        loaded,
+        settled,
+        &StructureRequest {
+            inputs: s.inputs(Subcommand::Structure),
+            configuration: settling.clone(),
+            form: s.form,
+        },
+    );
+    let motions = structure
+        .as_ref()
+        .map(motions_of)
+        .map_err(|e| e.clone().context("no structural solution to fly on"));
+    let (steady, model_form) = match structure {
+        Ok(mut a) => (Panel::Ok(a.results.remove(0)), a.model_form.map(Panel::Ok)),
+        Err(e) => (
+            Panel::of(Err(e.clone())),
+            (!s.form.is_single()).then(|| Panel::of(Err(e))),
+        ),
+    };
+    let aero_panel = Panel::of(
+        motions
+            .clone()
+            .and_then(|m| fly(&aero_request, &flight, &m))
+            .map(|mut a| {
+                let point = a.results.remove(0);
+                AeroResult {
+                    description: flight.spec.description.clone(),
+                    span_integral: a.options.span_integral.meaning().to_string(),
+                    speed_m_s: a.speed_m_s,
+                    theta_a_deg: a.theta_a_deg,
+                    pair_lift_n: 2.0 * point.lift_n,
+                    pair_lift_g: 2.0 * point.lift_g,
+                    pair_thrust_n: 2.0 * point.thrust_n,
+                    model_form: a.model_form,
+                    aero_variant: a.aero_variant,
+                    point,
+                }
+            }),
+    );
     let sliders = &data.presentation.sliders;
     let points = data.presentation.curve_points;
-    let curves = Panel::of((|| {
+    let curves = Panel::of(motions.and_then(|m| {
         Ok(Curves {
             speed: aero_curve(
-                &aero_request,
+                &flight,
+                &m[0],
                 CurveAxis::SpeedMS,
                 &over(&sliders.flight_speed_m_s, points),
             )?,
             theta_a: aero_curve(
-                &aero_request,
+                &flight,
+                &m[0],
                 CurveAxis::ThetaADeg,
                 &over(&sliders.theta_a_deg, points),
             )?,
         })
-    })());
+    }));
     let (from_hz, to_hz) = response_range(model, s.voltage_v, framing);
+    let natural_hz = model.coefficients.frequency_hz();
     let response = Panel::of(
-        frequency_response(
+        response_settled(
+            loaded,
+            settled,
             &ResponseRequest {
                 inputs: s.inputs(Subcommand::FrequencyResponse),
                 configuration: settling,
@@ -291,12 +307,12 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
             branches: a.results.into_iter().map(|p| p.branches).collect(),
             detuning_limit: MMS_DETUNING_LIMIT,
             expansion_range_hz: (
-                model.coefficients.frequency_hz() * (1.0 - MMS_DETUNING_LIMIT),
-                model.coefficients.frequency_hz() * (1.0 + MMS_DETUNING_LIMIT),
+                natural_hz * (1.0 - MMS_DETUNING_LIMIT),
+                natural_hz * (1.0 + MMS_DETUNING_LIMIT),
             ),
         }),
     );
-    let provenance = loaded.provenance(&settled);
+    let provenance = loaded.provenance(settled);
     let mut warnings = provenance.warnings;
     warnings.extend(provenance.notes);
     Ok(Explored {
@@ -304,7 +320,7 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
         request: request.clone(),
         voltage_v: s.voltage_v,
         model: ModelSummary {
-            first_natural_frequency_hz: model.coefficients.frequency_hz(),
+            first_natural_frequency_hz: natural_hz,
             drive_frequency_hz: model.drive_hz(),
             damping_ratio: model.damping_ratio,
             damping_kind: damping_kind(&settled.variant.damping).into(),
