@@ -538,20 +538,6 @@ def main():
                     print(f"    - … and {len(failures) - 20} more")
             else:
                 print(f"explorer-check: PASS {point['what']}: {detail}")
-        # The permalink: the address after a change opens, in a new tab, the same numbers.
-        changed = page.evaluate(f"__pwCheck.apply({json.dumps(dict(POINTS[4]))})")
-        other = Page(browser, 1280, 900)
-        other.open(changed["href"])
-        other.evaluate(PAGE_JS)
-        other.evaluate("__pwCheck.ready()")
-        restored = other.evaluate("__pwCheck.collect()")
-        differ = sorted(k for k in set(changed["values"]) | set(restored["values"])
-                        if changed["values"].get(k, {}).get("value") != restored["values"].get(k, {}).get("value"))
-        if "#explore?" not in changed["href"] or differ:
-            n_failed += 1
-            print(f"explorer-check: FAIL the permalink {changed['href'][-160:]} restores other numbers: {', '.join(differ[:10])}")
-        else:
-            print(f"explorer-check: PASS the permalink restores all {len(restored['values'])} shown values")
         if args.screenshots:
             os.makedirs(args.screenshots, exist_ok=True)
             page.evaluate(f"__pwCheck.apply({json.dumps(dict(POINTS[4]))})")
@@ -565,6 +551,21 @@ def main():
                 path = os.path.join(args.screenshots, f"explorer-{width}.png")
                 page.screenshot(path)
                 print(f"explorer-check: screenshot {path}")
+        # The permalink: the address after a change opens, in a new tab, the same numbers (last:
+        # a tab in the background draws no frames, so the first page is not used after it).
+        changed = page.evaluate(f"__pwCheck.apply({json.dumps(dict(POINTS[4]))})")
+        other = Page(browser, 1280, 900)
+        other.open(changed["href"])
+        other.evaluate(PAGE_JS)
+        other.evaluate("__pwCheck.ready()")
+        restored = other.evaluate("__pwCheck.collect()")
+        differ = sorted(k for k in set(changed["values"]) | set(restored["values"])
+                        if changed["values"].get(k, {}).get("value") != restored["values"].get(k, {}).get("value"))
+        if "#explore?" not in changed["href"] or differ:
+            n_failed += 1
+            print(f"explorer-check: FAIL the permalink {changed['href'][-160:]} restores other numbers: {', '.join(differ[:10])}")
+        else:
+            print(f"explorer-check: PASS the permalink restores all {len(restored['values'])} shown values")
     except Exception as e:  # a browser or protocol failure is a failed check, with its reason
         n_failed += 1
         print(f"explorer-check: FAIL {type(e).__name__}: {e}")

@@ -542,10 +542,9 @@
     return {width: Math.max(320, parts.canvas.parentElement.clientWidth), fg: style.color, font: style.fontFamily};
   }
 
-  function drawChart(reply, layout) {
-    const canvas = parts.canvas;
-    const width = layout.width;
-    const height = Math.round(Math.min(380, Math.max(260, width * 0.5)));
+  // A canvas sized to `width` × `height` CSS pixels at the screen's density, cleared, its
+  // context in CSS pixels with the page's font.
+  function sized(canvas, width, height, layout) {
     const ratio = window.devicePixelRatio || 1;
     canvas.width = Math.round(width * ratio);
     canvas.height = Math.round(height * ratio);
@@ -554,8 +553,16 @@
     const g = canvas.getContext('2d');
     g.setTransform(ratio, 0, 0, ratio, 0, 0);
     g.clearRect(0, 0, width, height);
-    const fg = layout.fg;
     g.font = `12px ${layout.font}`;
+    return g;
+  }
+
+  function drawChart(reply, layout) {
+    const canvas = parts.canvas;
+    const width = layout.width;
+    const height = Math.round(Math.min(380, Math.max(260, width * 0.5)));
+    const g = sized(canvas, width, height, layout);
+    const fg = layout.fg;
     const r = reply.response;
     parts.legend.textContent = '';
     if ('error' in r) {
@@ -669,18 +676,9 @@
   // Two panels side by side: the pair's lift (g) against the flight speed at the set θa, and
   // against θa at the set speed, at the operating tip; a point whose checks fail is hollow.
   function drawCurves(reply, layout) {
-    const canvas = parts.curves;
     const width = layout.width;
     const height = 240;
-    const ratio = window.devicePixelRatio || 1;
-    canvas.width = Math.round(width * ratio);
-    canvas.height = Math.round(height * ratio);
-    canvas.style.width = `${width}px`;
-    canvas.style.height = `${height}px`;
-    const g = canvas.getContext('2d');
-    g.setTransform(ratio, 0, 0, ratio, 0, 0);
-    g.clearRect(0, 0, width, height);
-    g.font = `12px ${layout.font}`;
+    const g = sized(parts.curves, width, height, layout);
     g.fillStyle = layout.fg;
     parts.curvesLegend.textContent = '';
     const c = reply.curves;

@@ -9,7 +9,7 @@ use piezowing_model::aero::point::{aero_point, AeroPoint, OperatingPoint};
 use piezowing_model::error::{Error, Result};
 use piezowing_model::structure::steady::steady_result;
 use piezowing_model::structure::verdict::amplitude_checks;
-use piezowing_model::validity::Check;
+use piezowing_model::validity::{Check, Validity};
 
 use crate::api::structure::StructureAnswer;
 use crate::api::{enforce, load, Configuration, Damping, Inputs, Loaded, Provenance, Settled};
@@ -159,11 +159,7 @@ pub fn motions(request: &AeroRequest, flight: &Flight) -> Result<Vec<Motion>> {
         return Ok(f
             .results
             .iter()
-            .map(|r| Motion {
-                voltage_v: Some(r.voltage_v),
-                tip_amplitude_m: r.tip_amplitude_m,
-                checks: r.validity.checks.clone(),
-            })
+            .map(|r| Motion::structural(r.voltage_v, r.tip_amplitude_m, &r.validity))
             .collect());
     }
     voltages
@@ -175,11 +171,7 @@ pub fn motions(request: &AeroRequest, flight: &Flight) -> Result<Vec<Motion>> {
                     flight.settled.variant.name
                 ))
             })?;
-            Ok(Motion {
-                voltage_v: Some(v),
-                tip_amplitude_m: r.tip_amplitude_m,
-                checks: r.validity.checks,
-            })
+            Ok(Motion::structural(v, r.tip_amplitude_m, &r.validity))
         })
         .collect()
 }
@@ -191,21 +183,24 @@ pub fn motions_of(answer: &StructureAnswer) -> Vec<Motion> {
         Some(f) => f
             .results
             .iter()
-            .map(|r| Motion {
-                voltage_v: Some(r.voltage_v),
-                tip_amplitude_m: r.tip_amplitude_m,
-                checks: r.validity.checks.clone(),
-            })
+            .map(|r| Motion::structural(r.voltage_v, r.tip_amplitude_m, &r.validity))
             .collect(),
         None => answer
             .results
             .iter()
-            .map(|r| Motion {
-                voltage_v: Some(r.voltage_v),
-                tip_amplitude_m: r.tip_amplitude_m,
-                checks: r.validity.checks.clone(),
-            })
+            .map(|r| Motion::structural(r.voltage_v, r.tip_amplitude_m, &r.validity))
             .collect(),
+    }
+}
+
+impl Motion {
+    /// The motion of a structural solution at `voltage_v` (V) with its tip (m) and verdict.
+    fn structural(voltage_v: f64, tip_amplitude_m: f64, validity: &Validity) -> Self {
+        Motion {
+            voltage_v: Some(voltage_v),
+            tip_amplitude_m,
+            checks: validity.checks.clone(),
+        }
     }
 }
 

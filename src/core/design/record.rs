@@ -144,7 +144,7 @@ pub fn write_record(dir: &Path, record: &DesignRecord) -> Result<PathBuf> {
         message: e.to_string(),
     })?;
     let text = format!(
-        "# Written by `piezowing design --record` (src/replication/design/record.rs): the design\n\
+        "# Written by `piezowing design --record` (src/core/design/record.rs): the design\n\
          # search's rows of data/beyond.csv, the command and the digest of its inputs.\n\
          # `make figures` does not rerun the search; it takes these rows while the digest is current.\n\
          {body}"

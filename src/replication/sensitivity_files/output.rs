@@ -215,7 +215,7 @@ pub fn stage_record(path: &Path, study: &Study, command: &str, cost: StudyCost) 
         path: path.display().to_string(),
         message: e.to_string(),
     })?;
-    let head = "# Written by `piezowing sensitivity` (src/replication/sensitivity/output.rs): the command,\n\
+    let head = "# Written by `piezowing sensitivity` (src/replication/sensitivity_files/output.rs): the command,\n\
                 # settings and input digest behind each committed data/sensitivity_*.csv and\n\
                 # data/uncertainty_*.csv. `make figures` does not rerun the study; it checks the digest.\n";
     stage_bytes(path, format!("{head}{text}").as_bytes())

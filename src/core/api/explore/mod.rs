@@ -24,10 +24,10 @@ use piezowing_model::structure::steady::SteadyResult;
 use piezowing_model::validity::{check_descriptions, CheckDescription, MMS_DETUNING_LIMIT};
 
 use crate::api::aero::{
-    aero_curve, fly, motions_of, prepare, AeroCurve, AeroRequest, CurveAxis, Kinematics,
+    aero_curve, fly, motions_of, prepare, AeroAnswer, AeroCurve, AeroRequest, CurveAxis, Kinematics,
 };
 use crate::api::document::ErrorBody;
-use crate::api::response::{response_settled, ResponseRequest};
+use crate::api::response::{response_settled, ResponseAnswer, ResponseRequest};
 use crate::api::structure::{structure_settled, StructureRequest};
 use crate::model_forms::FormAnswer;
 use crate::resolve::DampingOrigin;
@@ -106,6 +106,46 @@ pub struct Response {
     pub detuning_limit: f64,
     /// Where the detuning check passes (Hz).
     pub expansion_range_hz: (f64, f64),
+}
+
+impl AeroResult {
+    /// The first row of an `aero` answer, with the pair's values and the configuration's
+    /// description.
+    fn of(mut a: AeroAnswer, description: &str) -> Self {
+        let point = a.results.remove(0);
+        AeroResult {
+            description: description.to_string(),
+            span_integral: a.options.span_integral.meaning().to_string(),
+            speed_m_s: a.speed_m_s,
+            theta_a_deg: a.theta_a_deg,
+            pair_lift_n: 2.0 * point.lift_n,
+            pair_lift_g: 2.0 * point.lift_g,
+            pair_thrust_n: 2.0 * point.thrust_n,
+            model_form: a.model_form,
+            aero_variant: a.aero_variant,
+            point,
+        }
+    }
+}
+
+impl Response {
+    /// The chart of a `frequency-response` answer at one voltage over `range` (Hz), with the
+    /// band where the detuning check passes around the natural frequency (Hz).
+    fn of(a: ResponseAnswer, voltage_v: f64, range: (f64, f64), natural_hz: f64) -> Self {
+        Response {
+            voltage_v,
+            from_hz: range.0,
+            to_hz: range.1,
+            points: a.results.len(),
+            frequencies_hz: a.results.iter().map(|p| p.frequency_hz).collect(),
+            branches: a.results.into_iter().map(|p| p.branches).collect(),
+            detuning_limit: MMS_DETUNING_LIMIT,
+            expansion_range_hz: (
+                natural_hz * (1.0 - MMS_DETUNING_LIMIT),
+                natural_hz * (1.0 + MMS_DETUNING_LIMIT),
+            ),
+        }
+    }
 }
 
 /// The lift curves at the operating tip: against the flight speed and against θ_a.
@@ -248,21 +288,7 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
         motions
             .clone()
             .and_then(|m| fly(&aero_request, &flight, &m))
-            .map(|mut a| {
-                let point = a.results.remove(0);
-                AeroResult {
-                    description: flight.spec.description.clone(),
-                    span_integral: a.options.span_integral.meaning().to_string(),
-                    speed_m_s: a.speed_m_s,
-                    theta_a_deg: a.theta_a_deg,
-                    pair_lift_n: 2.0 * point.lift_n,
-                    pair_lift_g: 2.0 * point.lift_g,
-                    pair_thrust_n: 2.0 * point.thrust_n,
-                    model_form: a.model_form,
-                    aero_variant: a.aero_variant,
-                    point,
-                }
-            }),
+            .map(|a| AeroResult::of(a, &flight.spec.description)),
     );
     let sliders = &data.presentation.sliders;
     let points = data.presentation.curve_points;
@@ -298,19 +324,7 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
             },
             &|_| {},
         )
-        .map(|a| Response {
-            voltage_v: s.voltage_v,
-            from_hz,
-            to_hz,
-            points: framing.points,
-            frequencies_hz: a.results.iter().map(|p| p.frequency_hz).collect(),
-            branches: a.results.into_iter().map(|p| p.branches).collect(),
-            detuning_limit: MMS_DETUNING_LIMIT,
-            expansion_range_hz: (
-                natural_hz * (1.0 - MMS_DETUNING_LIMIT),
-                natural_hz * (1.0 + MMS_DETUNING_LIMIT),
-            ),
-        }),
+        .map(|a| Response::of(a, s.voltage_v, (from_hz, to_hz), natural_hz)),
     );
     let provenance = loaded.provenance(settled);
     let mut warnings = provenance.warnings;
