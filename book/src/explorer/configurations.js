@@ -347,6 +347,6 @@ window.PIEZOWING_EXPLORER_DATA = {
       "margin": 0.15,
       "max_over_natural": 2.0
     },
-    "curve_points": 21
+    "curve_points": 15
   }
 };
