@@ -36,7 +36,7 @@ fn settings(n: usize) -> StudySettings {
         resamples: 20,
         phase_points: Some(64),
         strips: Some(8),
-        model: crate::model_forms::ModelForm::Single,
+        model: piezowing_core::model_forms::ModelForm::Single,
     }
 }
 
@@ -45,7 +45,7 @@ fn settings(n: usize) -> StudySettings {
 /// its digest apart from the single mode's.
 #[test]
 fn a_model_form_study_is_named_after_its_form() {
-    use crate::model_forms::{form_answer, ModelForm};
+    use piezowing_core::model_forms::{form_answer, ModelForm};
     let inputs = inputs();
     let form = ModelForm::Exact { links: 8 };
     let s = StudySettings {
@@ -58,8 +58,8 @@ fn a_model_form_study_is_named_after_its_form() {
         study.digest,
         study::digest(&inputs, "consistent", &settings(2))
     );
-    let case = crate::inputs::case::validate_case(&inputs.file, &inputs.wing).unwrap();
-    let resolved = crate::resolve::resolve_variant(&case, "consistent", &inputs.targets).unwrap();
+    let case = piezowing_core::inputs::case::validate_case(&inputs.file, &inputs.wing).unwrap();
+    let resolved = piezowing_core::resolve::resolve_variant(&case, "consistent", &inputs.targets).unwrap();
     let exact = form_answer(&resolved.model, form, &[90.0, 120.0])
         .unwrap()
         .unwrap();
