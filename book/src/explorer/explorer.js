@@ -673,8 +673,9 @@
 
   // ------------------------------------------------------------------ the lift curves
 
-  // Two panels side by side: the pair's lift (g) against the flight speed at the set θa, and
-  // against θa at the set speed, at the operating tip; a point whose checks fail is hollow.
+  // Two panels side by side: the reported lift (g, as the aerodynamics panel reports it) against
+  // the flight speed at the set θa, and against θa at the set speed, at the operating tip; a
+  // point whose checks fail is ringed. The module's numbers are drawn as they are.
   function drawCurves(reply, layout) {
     const width = layout.width;
     const height = 240;
@@ -691,7 +692,7 @@
     const w = width / 2;
     panels.forEach(([curve, label, at], k) => {
       const pad = {left: 48 + k * w, right: 12, top: 12, bottom: 36};
-      const lifts = curve.points.map(p => 2 * p.lift_g);
+      const lifts = curve.points.map(p => p.lift_g);
       let lo = Math.min(0, ...lifts), hi = Math.max(...lifts);
       if (!(hi > lo)) hi = lo + 1;
       const x0 = curve.values[0], x1 = curve.values[curve.values.length - 1];
@@ -715,12 +716,12 @@
       });
       if (at >= x0 && at <= x1 && 'ok' in reply.aero) {
         g.fillStyle = COLORS.operating;
-        g.beginPath(); g.arc(X(at), Y(reply.aero.ok.pair_lift_g), 5, 0, 2 * Math.PI); g.fill();
+        g.beginPath(); g.arc(X(at), Y(reply.aero.ok.lift_g), 5, 0, 2 * Math.PI); g.fill();
         g.fillStyle = layout.fg;
       }
     });
     parts.curvesLegend.appendChild(el('span', {class: 'pw-key'}, [
-      `Lift of the pair (g), twice the reported, at the operating tip; ${c.ok.speed.points.length} points each; `
+      `The reported lift (g; ${reply.aero && 'ok' in reply.aero ? reply.aero.ok.span_integral : 'as the aerodynamics panel reports it'}) at the operating tip; ${c.ok.speed.points.length} points each; `
       + 'a red ring marks a point whose checks fail; the orange dot is the point above.']));
   }
 
