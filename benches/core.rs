@@ -139,7 +139,7 @@ fn multimode(c: &mut Criterion) {
     eprintln!(
         "modes4_steady_41hz_120v: {} plain periods and {} of Newton-Picard shooting, first \
          harmonic {:.6e} m",
-        once.attractor.cycles, once.attractor.orbit.periods, once.tip_first_harmonic_m
+        once.attractor.cycles, once.attractor.orbit.report.evaluations, once.tip_first_harmonic_m
     );
     c.bench_function("modes4_steady_41hz_120v", |b| {
         b.iter(|| {
@@ -207,8 +207,8 @@ fn exact(c: &mut Criterion) {
         "exact_steady_64_links_120v: {} plain periods and {} of Newton-Picard shooting ({} \
          iterations), first harmonic {:.6e} m",
         once.attractor.cycles,
-        once.attractor.orbit.periods,
-        once.attractor.orbit.iterations,
+        once.attractor.orbit.report.evaluations,
+        once.attractor.orbit.report.iterations,
         once.tip_first_harmonic_m
     );
     c.bench_function("exact_steady_64_links_120v", |b| {

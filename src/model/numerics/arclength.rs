@@ -17,33 +17,12 @@ use serde::Serialize;
 use crate::error::{Error, Result};
 use crate::numerics::linalg::lu_solve;
 use crate::numerics::math;
+use crate::numerics::newton::Termination;
 
 /// A curve H(u) = 0 in ℝ³; `u[2]` is the parameter.
 pub trait Curve {
     /// H(u) and its Jacobian ∂H_i/∂u_j.
     fn evaluate(&self, u: [f64; 3]) -> Result<([f64; 2], [[f64; 3]; 2])>;
-}
-
-/// Settings of a Newton iteration (the corrector here, the shooting and fold solves of
-/// [`crate::numerics::shooting`]).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct NewtonSettings {
-    /// Converged when the correction's Euclidean norm in the scaled unknowns is below this.
-    pub tolerance: f64,
-    pub max_iterations: usize,
-}
-
-impl Default for NewtonSettings {
-    /// 1e-9 in the scaled unknowns, at most 10 iterations. The monodromy is the exact
-    /// derivative of the discrete one-period map (its step sequence frozen), so the
-    /// corrections keep shrinking quadratically below the integration error and this is
-    /// reached in two to four iterations from a continuation predictor.
-    fn default() -> Self {
-        Self {
-            tolerance: 1e-9,
-            max_iterations: 10,
-        }
-    }
 }
 
 /// Step-length control of [`trace`], in the scaled unknowns.
@@ -64,7 +43,7 @@ pub struct ArclengthSettings {
     /// Most points of one curve (an error beyond).
     pub max_points: usize,
     /// The corrector.
-    pub newton: NewtonSettings,
+    pub newton: Termination,
 }
 
 impl Default for ArclengthSettings {
@@ -79,7 +58,7 @@ impl Default for ArclengthSettings {
             target_iterations: 3,
             max_turn_rad: 0.1,
             max_points: 20_000,
-            newton: NewtonSettings::default(),
+            newton: Termination::default(),
         }
     }
 }
@@ -131,7 +110,7 @@ fn correct(
     guess: [f64; 3],
     normal: [f64; 3],
     anchor: [f64; 3],
-    newton: &NewtonSettings,
+    newton: &Termination,
     evaluations: &mut usize,
 ) -> Result<Corrected> {
     let mut u = guess;

@@ -55,6 +55,24 @@ pub fn cholesky_solve_in_place(l: &[f64], n: usize, y: &mut [f64]) {
     }
 }
 
+/// Solve A x = b (A row-major n×n) for a Newton step: Cramer's rule at n = 2, failing where
+/// |det A| ≤ 1e-14 max|A|² (a Floquet multiplier at 1, for a shooting), and [`lu_solve`]
+/// above. `what` names the step in the error.
+pub fn newton_solve(a: &[f64], n: usize, b: &[f64], what: &'static str) -> Result<Vec<f64>> {
+    if n != 2 {
+        return lu_solve(a, n, b).map_err(|_| Error::Singular { what });
+    }
+    let det = a[0] * a[3] - a[1] * a[2];
+    let scale = a[..4].iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    if !det.is_finite() || det.abs() <= 1e-14 * scale * scale {
+        return Err(Error::Singular { what });
+    }
+    Ok(vec![
+        (b[0] * a[3] - a[1] * b[1]) / det,
+        (a[0] * b[1] - a[2] * b[0]) / det,
+    ])
+}
+
 /// Solve A x = b (A row-major n×n) by Gaussian elimination with partial pivoting.
 pub fn lu_solve(a: &[f64], n: usize, b: &[f64]) -> Result<Vec<f64>> {
     let mut m = a.to_vec();

@@ -6,6 +6,7 @@ pub mod dopri5;
 pub mod forced;
 pub mod linalg;
 pub mod math;
+pub mod newton;
 pub mod periodic;
 pub mod periodic_orbit;
 pub mod quadrature;

@@ -1,8 +1,13 @@
 //! Periodic orbits of harmonically forced systems of any size by Newton shooting on the
-//! one-period map P (a Poincaré map at the cycle boundaries): P(y) = y.
+//! one-period map P (a Poincaré map at the cycle boundaries): P(y) = y. This is the one
+//! periodic-orbit solver: the two-state orbits of Eq. (11) ([`crate::numerics::shooting::shoot`])
+//! and the N-mode and exact wings' orbits all converge here, under one [`Termination`] and
+//! with one [`SolveReport`].
 //!
-//! The monodromy matrix J = ∂P/∂y enters Newton's method (I − J) Δ = P(y) − y. It is built
-//! by finite differences, but only in a chosen subspace: J ≈ J B Cᵀ with the basis B
+//! The monodromy matrix J = ∂P/∂y enters Newton's method (I − J) Δ = P(y) − y. A map that
+//! integrates its variational equations gives J exactly
+//! ([`PeriodMap::period_map_and_monodromy`]); otherwise it is built by finite differences,
+//! but only in a chosen subspace: J ≈ J B Cᵀ with the basis B
 //! (n × r) and its dual C (Cᵀ B = I). With the full basis (r = n) this is Newton's method
 //! with a finite-difference Jacobian. With a few slow modes (r ≪ n) it is the Newton–Picard
 //! method: Newton in the slow subspace, Picard iteration (y ← P(y)) in its complement,
@@ -20,8 +25,9 @@
 //! §7.3 (shooting) and §7.4 (Floquet multipliers).
 
 use crate::error::{Error, Result};
-use crate::numerics::linalg::{eigenvalues, lu_solve, Complex};
+use crate::numerics::linalg::{eigenvalues, lu_solve, newton_solve, Complex};
 use crate::numerics::math;
+use crate::numerics::newton::{SolveReport, Termination};
 
 /// A one-period map of a forced system, with the weights that make its state dimensionless.
 pub trait PeriodMap {
@@ -37,6 +43,12 @@ pub trait PeriodMap {
     /// The state one forcing period after `y` (both at a cycle boundary, V(t) = V cos Ωt
     /// with t = 0 at the boundary).
     fn period_map(&self, y: &[f64]) -> Result<Vec<f64>>;
+    /// P(y) and the exact monodromy J = ∂P/∂y (n × n, row-major) from the variational
+    /// equations, for a map that integrates them; `None` (the default) where J is built by
+    /// finite differences in the Newton subspace.
+    fn period_map_and_monodromy(&self, _y: &[f64]) -> Option<Result<(Vec<f64>, Vec<f64>)>> {
+        None
+    }
     /// A model L (n × n, row-major) of the monodromy outside the Newton subspace, e.g. that
     /// of the equations linearised at rest, or `None` (the default) for Picard iteration
     /// there (L = 0). See [`newton_shooting`].
@@ -82,11 +94,9 @@ impl Subspace {
 /// Settings of Newton's method on the period map.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ShootingSettings {
-    /// Converged when the weighted RMS norm of the correction is below this fraction of the
-    /// orbit's size. Default 1e-10.
-    pub tolerance: f64,
-    /// Default 12.
-    pub max_iterations: usize,
+    /// Converged when the weighted RMS norm of the correction is below `tolerance` times the
+    /// orbit's size. Default 1e-10 in at most 12 iterations.
+    pub termination: Termination,
     /// Finite-difference increment, relative to the orbit's size. Default 1e-6.
     pub difference_step: f64,
     /// Size (weighted norm) below which the orbit counts as zero for the relative tests
@@ -100,17 +110,19 @@ pub struct ShootingSettings {
     /// iteration instead of 1 + r) for as long as they contract well
     /// ([`REUSE_CONTRACTION`]); a chord step that does not shrink the correction is
     /// discarded and the columns are evaluated afresh. Up to [`CHORD_ITERATION_FACTOR`] ×
-    /// `max_iterations` iterations, at most `max_iterations` evaluating the columns. The multipliers are then those of the
-    /// last monodromy evaluated, at an iterate within this distance of the orbit. Default 0:
-    /// evaluated at every iteration (Newton's method).
+    /// `max_iterations` iterations, at most `max_iterations` evaluating the columns. The
+    /// multipliers are then those of the last monodromy evaluated, at an iterate within this
+    /// distance of the orbit. Default 0: evaluated at every iteration (Newton's method).
     pub reuse_monodromy_below: f64,
 }
 
 impl Default for ShootingSettings {
     fn default() -> Self {
         Self {
-            tolerance: 1e-10,
-            max_iterations: 12,
+            termination: Termination {
+                tolerance: 1e-10,
+                max_iterations: 12,
+            },
             difference_step: 1e-6,
             size_floor: 1e-9,
             max_first_correction: 0.5,
@@ -127,7 +139,7 @@ impl Default for ShootingSettings {
 /// r ≥ 2 directions.
 pub const REUSE_CONTRACTION: f64 = 0.1;
 
-/// With kept columns, iterations allowed per [`ShootingSettings::max_iterations`] (a chord
+/// With kept columns, iterations allowed per [`Termination::max_iterations`] (a chord
 /// iteration costs one period map; at most `max_iterations` of them evaluate the columns).
 pub const CHORD_ITERATION_FACTOR: usize = 3;
 
@@ -136,13 +148,9 @@ pub const CHORD_ITERATION_FACTOR: usize = 3;
 pub struct PeriodicOrbit {
     /// The state at the cycle boundary (t = 0 mod T).
     pub state: Vec<f64>,
-    pub iterations: usize,
-    /// Period maps evaluated by Newton (the residual and the monodromy columns).
-    pub periods: usize,
-    /// The last relative correction.
-    pub correction: f64,
-    /// The first relative correction (how far the start was).
-    pub first_correction: f64,
+    /// Iterations, period maps evaluated by Newton (the residuals and the monodromy
+    /// columns, or the variational periods), and the last and first relative corrections.
+    pub report: SolveReport,
     /// Eigenvalues of the monodromy in the Newton subspace (the leading Floquet
     /// multipliers), descending modulus.
     pub multipliers: Vec<Complex>,
@@ -167,9 +175,11 @@ fn weighted_norm(w: &[f64], x: &[f64]) -> f64 {
 }
 
 // ANCHOR: newton_shooting
-/// Newton's method on F(y) = P(y) − y from `start`, with the monodromy J ≈ (J B) Cᵀ built by
-/// forward differences along the subspace of `map` (see the module documentation). With a
-/// model L of the complement ([`PeriodMap::complement_monodromy`]) the Jacobian is
+/// Newton's method on F(y) = P(y) − y from `start`. The monodromy is the map's own where it
+/// integrates its variational equations ([`PeriodMap::period_map_and_monodromy`]), the step
+/// then (I − J) Δ = F solved densely; otherwise J ≈ (J B) Cᵀ, built by forward differences
+/// along the subspace of `map` (see the module documentation). With a model L of the
+/// complement ([`PeriodMap::complement_monodromy`]) the Jacobian is
 /// J ≈ (J B) Cᵀ + L (I − B Cᵀ) instead, solved densely: Newton then converges at the rate
 /// of L's error, not of the complement's multipliers (whose weighted norm may grow from one
 /// iteration to the next when a stiff mode's rotation is far from normal in the weights).
@@ -184,12 +194,14 @@ pub fn newton_shooting(
     let complement = checked_complement(map, start)?;
     let w = map.weights();
     let sub = map.newton_subspace();
-    let r = sub.rank();
+    let termination = settings.termination;
     let mut y = start.to_vec();
-    let mut periods = 0;
-    let mut first_correction = f64::INFINITY;
-    let mut previous_correction = f64::INFINITY;
-    let mut columns: Vec<Vec<f64>> = Vec::with_capacity(r);
+    let mut report = SolveReport {
+        first_correction: f64::INFINITY,
+        correction: f64::INFINITY,
+        ..SolveReport::default()
+    };
+    let mut monodromy = Monodromy::default();
     let mut keep_columns = false;
     // With kept columns (see `reuse_monodromy_below`): the contraction of the last iteration
     // that evaluated them, their evaluations, and P(y) of an iterate whose chord step was
@@ -198,36 +210,32 @@ pub fn newton_shooting(
     let mut evaluations = 0;
     let mut p_unchanged: Option<Vec<f64>> = None;
     let iterations = if settings.reuse_monodromy_below > 0.0 {
-        CHORD_ITERATION_FACTOR * settings.max_iterations
+        CHORD_ITERATION_FACTOR * termination.max_iterations
     } else {
-        settings.max_iterations
+        termination.max_iterations
     };
     for iteration in 0..iterations {
-        if !keep_columns && evaluations == settings.max_iterations {
+        if !keep_columns && evaluations == termination.max_iterations {
             break;
         }
-        let p = match p_unchanged.take() {
-            Some(p) => p,
-            None => {
-                periods += 1;
-                map.period_map(&y)?
-            }
+        let chord = keep_columns;
+        let p = if chord {
+            report.evaluations += 1;
+            map.period_map(&y)?
+        } else {
+            evaluations += 1;
+            let (p, fresh, cost) = Monodromy::at(map, &sub, &w, &y, p_unchanged.take(), settings)?;
+            report.evaluations += cost;
+            monodromy = fresh;
+            p
         };
         let f: Vec<f64> = p.iter().zip(&y).map(|(a, b)| a - b).collect();
-        let size = weighted_norm(&w, &p)
-            .max(weighted_norm(&w, &y))
-            .max(settings.size_floor);
-        // Monodromy columns A_j = J b_j by forward differences (or the last ones, kept).
-        let chord = keep_columns;
-        if !chord {
-            evaluations += 1;
-            columns = monodromy_columns(map, &sub, &w, &y, &p, settings.difference_step * size)?;
-            periods += columns.len();
-        }
-        let h = reduced_monodromy(&sub, &columns);
-        let delta = match &complement {
-            Some(l) => modelled_complement_correction(l, &sub, &columns, &f)?,
-            None => woodbury_correction(&sub, &columns, &h, &f)?,
+        let size = orbit_size(&w, &p, &y, settings.size_floor);
+        let h = reduced_monodromy(&sub, &monodromy.columns);
+        let delta = match (&monodromy.exact, &complement) {
+            (Some(j), _) => exact_correction(j, &f)?,
+            (None, Some(l)) => modelled_complement_correction(l, &sub, &monodromy.columns, &f)?,
+            (None, None) => woodbury_correction(&sub, &monodromy.columns, &h, &f)?,
         };
         let correction = weighted_norm(&w, &delta) / size;
         if !correction.is_finite() {
@@ -235,7 +243,7 @@ pub fn newton_shooting(
                 what: "Newton shooting correction".into(),
             });
         }
-        let contraction = correction / previous_correction;
+        let contraction = correction / report.correction;
         if chord && contraction >= 1.0 {
             // The kept monodromy does not contract here: this correction is discarded and the
             // columns are evaluated afresh at the same iterate.
@@ -243,7 +251,7 @@ pub fn newton_shooting(
             p_unchanged = Some(p);
             continue;
         }
-        check_contracting(iteration, correction, previous_correction, settings)?;
+        check_contracting(iteration, correction, report.correction, settings)?;
         // Keep the columns once near the orbit, for as long as they contract by
         // REUSE_CONTRACTION, or as well as fresh ones did (the contraction is then the
         // Picard complement's, which fresh columns do not improve).
@@ -252,30 +260,28 @@ pub fn newton_shooting(
         }
         keep_columns = correction < settings.reuse_monodromy_below
             && (!chord || contraction < REUSE_CONTRACTION.max(2.0 * fresh_contraction));
-        previous_correction = correction;
+        report.correction = correction;
         if iteration == 0 {
-            first_correction = correction;
+            report.first_correction = correction;
         }
         for (yi, d) in y.iter_mut().zip(&delta) {
             *yi += d;
         }
-        if correction < settings.tolerance {
+        if correction < termination.tolerance {
+            report.iterations = iteration + 1;
             return Ok(PeriodicOrbit {
                 state: y,
-                iterations: iteration + 1,
-                periods,
-                correction,
-                first_correction,
-                multipliers: eigenvalues(&h, r)?,
+                report,
+                multipliers: eigenvalues(&h, sub.rank())?,
             });
         }
     }
     Err(Error::NotConverged {
         what: "Newton shooting",
-        iterations: settings.max_iterations,
+        iterations: termination.max_iterations,
         detail: format!(
-            "tolerance {:.1e} ({evaluations} monodromy evaluations)",
-            settings.tolerance
+            "tolerance {:.1e}, last correction {:.3e} ({evaluations} monodromy evaluations)",
+            termination.tolerance, report.correction
         ),
     })
 }
@@ -303,6 +309,67 @@ fn checked_complement(map: &impl PeriodMap, start: &[f64]) -> Result<Option<Vec<
         }
     }
     Ok(complement)
+}
+
+/// The size of the orbit for the relative tests: the larger weighted norm of y and P(y), at
+/// least `floor`.
+fn orbit_size(w: &[f64], p: &[f64], y: &[f64], floor: f64) -> f64 {
+    weighted_norm(w, p).max(weighted_norm(w, y)).max(floor)
+}
+
+/// The monodromy at one iterate: its columns A = J B in the Newton subspace and, where the
+/// map integrates its variational equations, J itself (n × n, row-major).
+#[derive(Debug, Default)]
+struct Monodromy {
+    columns: Vec<Vec<f64>>,
+    exact: Option<Vec<f64>>,
+}
+
+impl Monodromy {
+    /// P(y) and the monodromy at y, with the period maps they cost: one variational period
+    /// where the map gives J, else P(y) (unless `known`) and one period per column.
+    fn at(
+        map: &impl PeriodMap,
+        sub: &Subspace,
+        w: &[f64],
+        y: &[f64],
+        known: Option<Vec<f64>>,
+        settings: &ShootingSettings,
+    ) -> Result<(Vec<f64>, Self, usize)> {
+        if let Some(exact) = map.period_map_and_monodromy(y) {
+            let (p, j) = exact?;
+            let n = y.len();
+            let columns = sub
+                .basis
+                .iter()
+                .map(|b| (0..n).map(|i| dot(&j[i * n..(i + 1) * n], b)).collect())
+                .collect();
+            let exact = Some(j);
+            return Ok((p, Self { columns, exact }, 1));
+        }
+        let (p, mut cost) = match known {
+            Some(p) => (p, 0),
+            None => (map.period_map(y)?, 1),
+        };
+        let step = settings.difference_step * orbit_size(w, &p, y, settings.size_floor);
+        let columns = monodromy_columns(map, sub, w, y, &p, step)?;
+        cost += columns.len();
+        let exact = None;
+        Ok((p, Self { columns, exact }, cost))
+    }
+}
+
+/// The Newton correction Δ of (I − J) Δ = F, F = P(y) − y, with the exact monodromy J (n × n,
+/// row-major, solved densely): the step of [`newton_shooting`] for a map that gives J, and of
+/// the two-state warm starts ([`crate::numerics::shooting::warm_start_within`]).
+pub fn exact_correction(j: &[f64], f: &[f64]) -> Result<Vec<f64>> {
+    let n = f.len();
+    let i_minus_j: Vec<f64> = j
+        .iter()
+        .enumerate()
+        .map(|(k, v)| if k / n == k % n { 1.0 - v } else { -v })
+        .collect();
+    newton_solve(&i_minus_j, n, f, "shooting Newton step (a multiplier is 1)")
 }
 
 /// The monodromy columns A_j = J b_j of the subspace's basis at y, by forward differences of
@@ -432,94 +499,6 @@ fn modelled_complement_correction(
     lu_solve(&i_minus_j, n, f)
 }
 
-/// How a steady state is sought from a start.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct SteadyStateSettings {
-    /// Plain periods integrated before the first Newton attempt. Default 10 (about one
-    /// transient decay time at ζ ≈ 0.02–0.04: the state is then near the attractor it heads
-    /// for, so Newton finds that one and not another orbit).
-    pub warmup_cycles: usize,
-    /// Plain periods integrated after a failed attempt before the next. Default 20.
-    pub retry_cycles: usize,
-    /// Budget of plain periods. Default 2000.
-    pub max_cycles: usize,
-    pub shooting: ShootingSettings,
-}
-
-impl Default for SteadyStateSettings {
-    fn default() -> Self {
-        Self {
-            warmup_cycles: 10,
-            retry_cycles: 20,
-            max_cycles: 2000,
-            shooting: ShootingSettings::default(),
-        }
-    }
-}
-
-/// The stable periodic orbit the trajectory from a start approaches.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Attractor {
-    pub orbit: PeriodicOrbit,
-    /// Plain periods integrated before Newton succeeded.
-    pub cycles: usize,
-    /// Newton attempts (1 = the first succeeded).
-    pub attempts: usize,
-}
-
-impl Attractor {
-    /// Every period map evaluated: plain periods plus Newton's.
-    pub fn total_periods(&self) -> usize {
-        self.cycles + self.orbit.periods
-    }
-}
-
-// ANCHOR: attractor
-/// The stable periodic orbit that the trajectory from `start` approaches: integrate
-/// `warmup_cycles` periods, then try Newton shooting; accept it only if it converges from
-/// nearby to a stable orbit, otherwise integrate `retry_cycles` more periods and try again.
-pub fn attractor(
-    map: &impl PeriodMap,
-    start: &[f64],
-    settings: &SteadyStateSettings,
-) -> Result<Attractor> {
-    let w = map.weights();
-    let mut y = start.to_vec();
-    let mut cycles = 0;
-    let mut drift = f64::INFINITY;
-    let advance = |y: &mut Vec<f64>, count: usize, cycles: &mut usize| -> Result<f64> {
-        let mut last = f64::INFINITY;
-        for _ in 0..count {
-            let next = map.period_map(y)?;
-            let diff: Vec<f64> = next.iter().zip(y.iter()).map(|(a, b)| a - b).collect();
-            last = weighted_norm(&w, &diff)
-                / weighted_norm(&w, &next).max(settings.shooting.size_floor);
-            *y = next;
-            *cycles += 1;
-        }
-        Ok(last)
-    };
-    drift = drift.min(advance(&mut y, settings.warmup_cycles, &mut cycles)?);
-    let mut attempts = 0;
-    loop {
-        attempts += 1;
-        if let Ok(orbit) = newton_shooting(map, &y, &settings.shooting) {
-            if orbit.is_stable() {
-                return Ok(Attractor {
-                    orbit,
-                    cycles,
-                    attempts,
-                });
-            }
-        }
-        if cycles + settings.retry_cycles > settings.max_cycles {
-            return Err(Error::SteadyStateNotReached { cycles, drift });
-        }
-        drift = advance(&mut y, settings.retry_cycles, &mut cycles)?;
-    }
-}
-// ANCHOR_END: attractor
-
 /// The first Fourier coefficients of `samples` taken at N equal steps over one period
 /// (without the repeated end point): x(t) ≈ x̄ + re cos(2πt/T) + im sin(2πt/T), so the
 /// first-harmonic amplitude is the modulus. The periodic trapezoid rule: exact for every
@@ -540,7 +519,9 @@ pub fn first_harmonic(samples: &[f64]) -> Complex {
     }
 }
 
+mod attractor;
 mod sweep;
+pub use attractor::{attractor, Attractor, SteadyStateSettings};
 pub use sweep::{sweep, SweepStep};
 
 #[cfg(test)]

@@ -27,6 +27,7 @@
 use crate::error::{Error, Result};
 use crate::numerics::dopri5::{OdeState, PhaseVector};
 use crate::numerics::linalg::{cholesky, cholesky_solve_in_place};
+use crate::numerics::newton::Termination;
 
 /// A mechanical system M(q) q̈ = g(t, q, q̇) with `dof` generalised coordinates.
 pub trait MechanicalSystem {
@@ -97,12 +98,11 @@ pub fn step_guides(
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SdirkSettings {
     /// A stage is converged when the last Newton correction of its acceleration, or the error
-    /// still expected after it from the observed contraction, is below this fraction of the
-    /// acceleration (max norm). Default 1e-12: the period map is then smooth to ~1e-12
-    /// relative, far below the finite-difference increments of the shooting.
-    pub newton_tolerance: f64,
-    /// Newton iterations per stage before the step fails. Default 20.
-    pub max_newton_iterations: usize,
+    /// still expected after it from the observed contraction, is below `tolerance` times the
+    /// acceleration (max norm), in at most `max_iterations` Newton iterations (else the step
+    /// fails). Default 1e-12 in 20: the period map is then smooth to ~1e-12 relative, far
+    /// below the finite-difference increments of the shooting.
+    pub newton: Termination,
     /// Stage accelerations (of this step and the previous one) through which each stage's
     /// initial guess is interpolated; 0: the previous stage's acceleration. Default 3 (a
     /// quadratic: on the 64-link chain at 120 V it saves a fifth of the Newton iterations
@@ -113,8 +113,10 @@ pub struct SdirkSettings {
 impl Default for SdirkSettings {
     fn default() -> Self {
         Self {
-            newton_tolerance: 1e-12,
-            max_newton_iterations: 20,
+            newton: Termination {
+                tolerance: 1e-12,
+                max_iterations: 20,
+            },
             predictor_nodes: 3,
         }
     }
@@ -291,7 +293,7 @@ impl Sdirk4 {
             if !converged {
                 return Err(Error::NotConverged {
                     what: "SDIRK4 stage equations (simplified Newton)",
-                    iterations: self.settings.max_newton_iterations,
+                    iterations: self.settings.newton.max_iterations,
                     detail: format!("stage {} of the step at t = {t:e} s, h = {h:e} s", i + 1),
                 });
             }
@@ -349,7 +351,7 @@ impl Sdirk4 {
 
     /// Simplified Newton on stage i's accelerations from the guess in `stage_acceleration[i]`
     /// (the step's factored iteration matrix): whether it converged within
-    /// `max_newton_iterations`. It stops when the correction, or the error still expected
+    /// `newton.max_iterations`. It stops when the correction, or the error still expected
     /// after it with the observed contraction ρ (ρ/(1 − ρ) · correction), is below the
     /// tolerance; ρ is known from the second correction on. `step` (t, y at the step's start)
     /// names a divergence.
@@ -361,10 +363,10 @@ impl Sdirk4 {
         hg: f64,
         step: (f64, &PhaseVector),
     ) -> Result<bool> {
-        let tolerance = self.settings.newton_tolerance;
+        let tolerance = self.settings.newton.tolerance;
         let acc = &mut self.stage_acceleration[i];
         let mut previous_correction = f64::INFINITY;
-        for _ in 0..self.settings.max_newton_iterations {
+        for _ in 0..self.settings.newton.max_iterations {
             for (((v, q), (zv, zq)), a) in self
                 .v
                 .iter_mut()

@@ -16,12 +16,13 @@
 use serde::Serialize;
 
 use crate::error::{Error, Result};
-use crate::numerics::arclength::{Curve, NewtonSettings};
+use crate::numerics::arclength::Curve;
 use crate::numerics::dopri5::{
     combine_values, Integrator, ModalState, OdeState, Stats, System, Tolerances,
 };
 use crate::numerics::forced::Forced;
 use crate::numerics::math;
+use crate::numerics::newton::{SolveReport, Termination};
 
 /// A real 2×2 matrix, row-major: `m[i][j]`.
 pub type Matrix2 = [[f64; 2]; 2];
@@ -280,7 +281,7 @@ pub enum Derivatives {
 
 /// The one-period map at one initial state, with its derivatives.
 #[derive(Debug, Clone, PartialEq)]
-pub struct PeriodMap {
+pub struct VariationalPeriod {
     /// Drive Ω (rad/s).
     pub drive_rad_s: f64,
     /// y0 (m, m/s).
@@ -298,7 +299,7 @@ pub struct PeriodMap {
     pub stats: Stats,
 }
 
-impl PeriodMap {
+impl VariationalPeriod {
     /// The shooting residual φ_T(y0) − y0 (m, m/s).
     pub fn residual(&self) -> [f64; 2] {
         [self.end.q - self.start.q, self.end.q_dot - self.start.q_dot]
@@ -317,7 +318,7 @@ pub fn period_map<M: DriveFamily>(
     derivatives: Derivatives,
     samples: usize,
     tolerances: Tolerances,
-) -> Result<PeriodMap> {
+) -> Result<VariationalPeriod> {
     let drive = model.drive_rad_s();
     let period = crate::numerics::forced::drive_period_s(drive)?;
     let system = Variational {
@@ -358,7 +359,7 @@ pub fn period_map<M: DriveFamily>(
             mat_add(&x.phi_derivative(2), &end_shift),
         ]
     });
-    Ok(PeriodMap {
+    Ok(VariationalPeriod {
         drive_rad_s: drive,
         start,
         end,
@@ -433,87 +434,19 @@ pub struct PeriodicOrbit {
     /// The fixed point y0 = φ_T(y0) of the one-period map at t = 0 (m, m/s).
     pub start: ModalState,
     /// The period map at the converged y0.
-    pub map: PeriodMap,
-    pub iterations: usize,
-}
-
-/// The Euclidean norm of (q/unit, q̇/unit).
-fn scaled_norm(scaling: &Scaling, dq: f64, dv: f64) -> f64 {
-    math::hypot(dq / scaling.coordinate, dv / scaling.rate)
-}
-
-/// Solve the 2×2 system A x = b (Cramer's rule), or fail if A is singular.
-fn solve2(a: &Matrix2, b: [f64; 2], what: &'static str) -> Result<[f64; 2]> {
-    let det = a[0][0] * a[1][1] - a[0][1] * a[1][0];
-    let scale = a.iter().flatten().fold(0.0f64, |m, v| m.max(v.abs()));
-    if !det.is_finite() || det.abs() <= 1e-14 * scale * scale {
-        return Err(Error::Singular { what });
-    }
-    Ok([
-        (b[0] * a[1][1] - a[0][1] * b[1]) / det,
-        (a[0][0] * b[1] - a[1][0] * b[0]) / det,
-    ])
+    pub map: VariationalPeriod,
+    /// The Newton iteration's iterations, periods and corrections.
+    pub report: SolveReport,
 }
 
 fn identity_minus(m: &Matrix2) -> Matrix2 {
     [[m[0][0] - 1.0, m[0][1]], [m[1][0], m[1][1] - 1.0]]
 }
 
-// ANCHOR: shoot
-/// A periodic orbit at the model's fixed drive by Newton's method on the shooting residual
-/// φ_T(y0) − y0 = 0 with the variational monodromy: (M − I) Δ = −(φ_T(y0) − y0)
-/// (Seydel 2010, §7.1). It converges to the orbit nearest the guess whatever its stability.
-pub fn shoot<M: DriveFamily>(
-    model: &M,
-    guess: ModalState,
-    scaling: &Scaling,
-    settings: &NewtonSettings,
-    tolerances: Tolerances,
-) -> Result<PeriodicOrbit> {
-    let mut y = guess;
-    let mut last = f64::INFINITY;
-    for iteration in 1..=settings.max_iterations {
-        let map = period_map(model, y, Derivatives::First, 1, tolerances)?;
-        let r = map.residual();
-        let delta = solve2(
-            &identity_minus(&map.monodromy),
-            [-r[0], -r[1]],
-            "shooting Newton step (a multiplier is 1)",
-        )?;
-        y = ModalState {
-            q: y.q + delta[0],
-            q_dot: y.q_dot + delta[1],
-        };
-        last = scaled_norm(scaling, delta[0], delta[1]);
-        if !last.is_finite() {
-            return Err(Error::NonFinite {
-                what: "shooting Newton correction".into(),
-            });
-        }
-        if last < settings.tolerance {
-            let map = period_map(model, y, Derivatives::First, 1, tolerances)?;
-            return Ok(PeriodicOrbit {
-                start: y,
-                map,
-                iterations: iteration,
-            });
-        }
-    }
-    Err(Error::NotConverged {
-        what: "shooting Newton iteration",
-        iterations: settings.max_iterations,
-        detail: format!(
-            "last scaled correction {last:.3e} at drive {:.6} rad/s",
-            model.drive_rad_s()
-        ),
-    })
-}
-// ANCHOR_END: shoot
-
 // ANCHOR: shooting_residual
 /// The shooting residual and its Jacobian in scaled unknowns u = (q0, q̇0, Ω)/units:
 /// H(u) = (φ_T(y0) − y0)/units, ∂H/∂u = [M − I | dφ_T/dΩ] rescaled.
-pub fn scaled_residual(map: &PeriodMap, scaling: &Scaling) -> ([f64; 2], [[f64; 3]; 2]) {
+pub fn scaled_residual(map: &VariationalPeriod, scaling: &Scaling) -> ([f64; 2], [[f64; 3]; 2]) {
     let r = map.residual();
     let a = identity_minus(&map.monodromy);
     let mut jac = [[0.0; 3]; 2];
@@ -549,8 +482,10 @@ impl<M: DriveFamily> Curve for OrbitFamily<'_, M> {
     }
 }
 
+mod fixed_drive;
 mod fold;
 mod warm;
+pub use fixed_drive::shoot;
 pub use fold::{bordered_test_function, fold_borders, locate_fold, FoldPoint};
 pub use warm::{
     follows_the_linearisation, warm_start_orbit, warm_start_within, Reach, WarmOrbit, WarmStart,

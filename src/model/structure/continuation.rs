@@ -13,12 +13,13 @@ use serde::Serialize;
 use std::f64::consts::PI;
 
 use crate::error::{Error, Result};
-use crate::numerics::arclength::{trace, ArclengthSettings, CurvePoint, NewtonSettings};
+use crate::numerics::arclength::{trace, ArclengthSettings, CurvePoint};
 use crate::numerics::dopri5::{ModalState, Tolerances};
+use crate::numerics::newton::Termination;
 use crate::numerics::periodic::{cycle_measures, tolerances};
 use crate::numerics::shooting::{
     floquet_multipliers, is_stable, locate_fold, period_map, shoot, Derivatives, DriveFamily,
-    Multiplier, OrbitFamily, PeriodMap, Scaling,
+    Multiplier, OrbitFamily, Scaling, VariationalPeriod,
 };
 use crate::structure::model::StructuralModel;
 use crate::structure::reduced::ReducedModel;
@@ -34,7 +35,7 @@ pub struct ContinuationSettings {
     /// Step control, in the scaled unknowns (see the module documentation).
     pub arclength: ArclengthSettings,
     /// The fold solve.
-    pub fold_newton: NewtonSettings,
+    pub fold_newton: Termination,
 }
 
 impl Default for ContinuationSettings {
@@ -45,7 +46,7 @@ impl Default for ContinuationSettings {
             start_hz: 20.0,
             end_hz: 80.0,
             arclength: ArclengthSettings::default(),
-            fold_newton: NewtonSettings::default(),
+            fold_newton: Termination::default(),
         }
     }
 }
@@ -190,7 +191,7 @@ fn check(model: &StructuralModel, voltage_v: f64, settings: &ContinuationSetting
 }
 
 /// The measures of the orbit through y0 at drive Ω from one sampled period.
-fn orbit_point(map: &PeriodMap) -> OrbitPoint {
+fn orbit_point(map: &VariationalPeriod) -> OrbitPoint {
     let period = 2.0 * PI / map.drive_rad_s;
     let (half_ptp, first, mean) = cycle_measures(&map.samples, period);
     let multipliers = floquet_multipliers(&map.monodromy);
@@ -257,8 +258,7 @@ pub fn frequency_response(
         folds,
         other_stability_changes,
         rejected_steps: traced.curve.rejected_steps,
-        period_integrations: traced.first_iterations
-            + 1
+        period_integrations: traced.first_periods
             + traced.curve.evaluations
             + traced.curve.points.len()
             + fold_integrations
@@ -349,8 +349,9 @@ struct TracedOrbits {
     tol: Tolerances,
     samples: usize,
     curve: crate::numerics::arclength::TracedCurve,
-    /// Newton iterations of the shooting at the start.
-    first_iterations: usize,
+    /// Periods integrated by the shooting at the start (its Newton iterations' and the
+    /// converged orbit's).
+    first_periods: usize,
 }
 
 /// Shooting at the start and the pseudo-arclength trace of [`frequency_response`].
@@ -409,7 +410,7 @@ fn trace_orbits_from(
         tol,
         samples: model.integration.samples_per_cycle,
         curve,
-        first_iterations: first.iterations,
+        first_periods: first.report.evaluations + 1,
     })
 }
 

@@ -4,8 +4,8 @@
 
 use std::f64::consts::PI;
 
-use piezowing_model::numerics::arclength::NewtonSettings;
 use piezowing_model::numerics::dopri5::{Integrator, ModalState};
+use piezowing_model::numerics::newton::Termination;
 use piezowing_model::numerics::periodic::{cycle_measures, tolerances};
 use piezowing_model::numerics::roots::brent;
 use piezowing_model::numerics::shooting::{
@@ -177,7 +177,7 @@ fn three_orbits_at(model: &StructuralModel, voltage_v: f64, drive_hz: f64) -> Ve
                 q: w[0].start_q_m,
                 q_dot: w[0].start_q_dot_m_s,
             };
-            let orbit = shoot(&reduced, guess, &scale, &NewtonSettings::default(), tol).unwrap();
+            let orbit = shoot(&reduced, guess, &scale, &Termination::default(), tol).unwrap();
             orbits.push(orbit);
         }
     }
@@ -306,7 +306,7 @@ fn first_harmonic_at(model: &StructuralModel, v: f64, drive_hz: f64, q0: f64, q_
         &reduced,
         guess,
         &scaling(model, v),
-        &NewtonSettings::default(),
+        &Termination::default(),
         tol,
     )
     .unwrap();

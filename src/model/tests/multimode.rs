@@ -348,10 +348,7 @@ fn attractor_at(state: &[f64]) -> piezowing_model::numerics::periodic_orbit::Att
     Attractor {
         orbit: PeriodicOrbit {
             state: state.to_vec(),
-            iterations: 0,
-            periods: 0,
-            correction: 0.0,
-            first_correction: 0.0,
+            report: Default::default(),
             multipliers: Vec::new(),
         },
         cycles: 0,

@@ -18,6 +18,57 @@ fn find(values: &[HeadlineValue], q: Quantity, config: &str) -> Option<HeadlineV
         .cloned()
 }
 
+/// The lattice's air against DeLaurier's for configuration `name`: its ratio `z`, DeLaurier's
+/// `air_ratio`, and its tip with both dampings `tip_mm` (mm).
+fn lattice_sentence(name: &str, z: f64, air_ratio: f64, tip_mm: f64) -> String {
+    format!(
+        "The vortex lattice, its wing bending in \"{name}\"'s mode at the same \
+         tip, takes {} work from it: its ratio is {} ({} of DeLaurier's), and \
+         its tip with both is {} mm.",
+        if z < air_ratio { "less" } else { "more" },
+        fmt_sig(z),
+        fmt_sig(z / air_ratio),
+        fmt_sig(tip_mm)
+    )
+}
+
+/// The air's damping ratio `air` of configuration `name` at `v` V against its structural
+/// `zeta`: the tip with both, and the structural ζ (`left`) that keeps the vacuum tip `tip`
+/// (mm), or that none does.
+fn air_sentence(
+    name: &str,
+    v: i64,
+    zeta: f64,
+    tip: f64,
+    air: f64,
+    coupled: Option<f64>,
+    left: Option<f64>,
+) -> String {
+    let coupled = coupled.map_or("—".into(), fmt_sig);
+    match left {
+        Some(l) => format!(
+            "For \"{name}\" at {v} V the air's ratio, {}, is {} times its structural \
+             ζ = {}: with the air in it a structural ζ of {} gives the same {} mm tip, \
+             and the tip with both ratios is {coupled} mm.",
+            fmt_sig(air),
+            fmt_sig(air / zeta),
+            fmt_sig(zeta),
+            fmt_sig(l),
+            fmt_sig(tip)
+        ),
+        None => format!(
+            "For \"{name}\" at {v} V the air alone damps {} times as much as its \
+             structural ζ = {} (its ratio is {}): no structural damping gives its {} mm \
+             tip once the air is in the equation, and the tip with both ratios is \
+             {coupled} mm.",
+            fmt_sig(air / zeta),
+            fmt_sig(zeta),
+            fmt_sig(air),
+            fmt_sig(tip)
+        ),
+    }
+}
+
 /// The fragment `air_damping`.
 pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<String> {
     let mut rows = vec![];
@@ -72,42 +123,12 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
                     lattice.and_then(|l| l.value),
                     lattice_tip.and_then(|l| l.value),
                 ) {
-                    lattice_sentences.push(format!(
-                        "The vortex lattice, its wing bending in \"{name}\"'s mode at the same \
-                         tip, takes {} work from it: its ratio is {} ({} of DeLaurier's), and \
-                         its tip with both is {} mm.",
-                        if z < air_ratio { "less" } else { "more" },
-                        fmt_sig(z),
-                        fmt_sig(z / air_ratio),
-                        fmt_sig(t)
-                    ));
+                    lattice_sentences.push(lattice_sentence(name, z, air_ratio, t));
                 }
             }
         }
         if let Some((v, tip, air, coupled, left)) = first {
-            let coupled = coupled.map_or("—".into(), fmt_sig);
-            sentences.push(match left {
-                Some(l) => format!(
-                    "For \"{name}\" at {v} V the air's ratio, {}, is {} times its structural \
-                     ζ = {}: with the air in it a structural ζ of {} gives the same {} mm tip, \
-                     and the tip with both ratios is {coupled} mm.",
-                    fmt_sig(air),
-                    fmt_sig(air / zeta),
-                    fmt_sig(zeta),
-                    fmt_sig(l),
-                    fmt_sig(tip)
-                ),
-                None => format!(
-                    "For \"{name}\" at {v} V the air alone damps {} times as much as its \
-                     structural ζ = {} (its ratio is {}): no structural damping gives its {} mm \
-                     tip once the air is in the equation, and the tip with both ratios is \
-                     {coupled} mm.",
-                    fmt_sig(air / zeta),
-                    fmt_sig(zeta),
-                    fmt_sig(air),
-                    fmt_sig(tip)
-                ),
-            });
+            sentences.push(air_sentence(name, v, zeta, tip, air, coupled, left));
         }
     }
     let header = [

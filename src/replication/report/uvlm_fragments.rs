@@ -119,9 +119,47 @@ pub fn aero_survival_markdown(
         U::Rigid34Thrust,
         1e3,
     );
-    // The payload at 120 V: the pair's lift less the pair's weight.
+    rows.push(payload_row(
+        values,
+        beyond,
+        paper(lift120),
+        lift120,
+        &to_pair,
+        weight,
+    ));
+    let header = survival_header();
+    let header: Vec<&str> = header.iter().map(String::as_str).collect();
+    Ok(format!(
+        "{}\nEvery number is the pair's: each DeLaurier reading's lift times two over its span \
+         integral's factor (Eq. 24's factor two already integrates the pair), the vortex \
+         lattice's two plates root to root (inviscid: no skin friction). The DeLaurier columns \
+         fly each configuration's own tip at that voltage; the vortex lattice flies the \
+         paper's quoted flapping angles as rigid flapping about the root chord at the drive \
+         frequency, and bending: each wing in its configuration's single mode at that \
+         configuration's tip at the voltage (the structure's motion, inextensible). \"(**no**)\": \
+         the number's model does not hold there (for the bending lattice, the structure's or the \
+         lattice's checks). The payload \
+         is the pair's lift less the pair's weight, {} g; the paper's column reads its lift \
+         both ways (one wing's, as the paper says, and the pair's, as its Eq. 24 computes). \
+         Data: `data/beyond.csv` (`uvlm_*`), `data/headline.csv`.\n",
+        markdown_table(&header, &rows),
+        fmt_sig(weight)
+    ))
+}
+
+/// The payload at 120 V, the pair's lift less the pair's `weight` (g), in each column of
+/// [`aero_survival_markdown`]: the paper's quoted lift (`quoted`) read both ways, each
+/// DeLaurier reading's (its lift times `to_pair`), the rigid lattice's and the bending ones'.
+fn payload_row(
+    values: &[HeadlineValue],
+    beyond: &[HeadlineValue],
+    quoted: Option<f64>,
+    lift120: Quantity,
+    to_pair: &[f64],
+    weight: f64,
+) -> Vec<String> {
     let mut payload = vec!["payload at 120 V (g)".to_string()];
-    payload.push(match paper(lift120) {
+    payload.push(match quoted {
         Some(l) => format!(
             "{} if its {} g is one wing's, {} if the pair's",
             fmt_sig(2.0 * l - weight),
@@ -147,8 +185,12 @@ pub fn aero_survival_markdown(
         let bending = find(beyond, Quantity::UvlmFlexibleLift(Volts(120)), name);
         payload.push(marked_cell(bending, 1.0, 1.0, -weight));
     }
-    rows.push(payload);
-    let header: Vec<String> = ["number (the pair)".to_string(), "the paper".to_string()]
+    payload
+}
+
+/// The columns of [`aero_survival_markdown`]'s table.
+fn survival_header() -> Vec<String> {
+    ["number (the pair)".to_string(), "the paper".to_string()]
         .into_iter()
         .chain(CONFIGURATIONS.iter().map(|n| format!("DeLaurier, `{n}`")))
         .chain([
@@ -160,22 +202,5 @@ pub fn aero_survival_markdown(
                 .iter()
                 .map(|n| format!("vortex lattice, bending in `{n}`'s mode at its tip")),
         )
-        .collect();
-    let header: Vec<&str> = header.iter().map(String::as_str).collect();
-    Ok(format!(
-        "{}\nEvery number is the pair's: each DeLaurier reading's lift times two over its span \
-         integral's factor (Eq. 24's factor two already integrates the pair), the vortex \
-         lattice's two plates root to root (inviscid: no skin friction). The DeLaurier columns \
-         fly each configuration's own tip at that voltage; the vortex lattice flies the \
-         paper's quoted flapping angles as rigid flapping about the root chord at the drive \
-         frequency, and bending: each wing in its configuration's single mode at that \
-         configuration's tip at the voltage (the structure's motion, inextensible). \"(**no**)\": \
-         the number's model does not hold there (for the bending lattice, the structure's or the \
-         lattice's checks). The payload \
-         is the pair's lift less the pair's weight, {} g; the paper's column reads its lift \
-         both ways (one wing's, as the paper says, and the pair's, as its Eq. 24 computes). \
-         Data: `data/beyond.csv` (`uvlm_*`), `data/headline.csv`.\n",
-        markdown_table(&header, &rows),
-        fmt_sig(weight)
-    ))
+        .collect()
 }

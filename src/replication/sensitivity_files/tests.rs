@@ -59,7 +59,8 @@ fn a_model_form_study_is_named_after_its_form() {
         study::digest(&inputs, "consistent", &settings(2))
     );
     let case = piezowing_core::inputs::case::validate_case(&inputs.file, &inputs.wing).unwrap();
-    let resolved = piezowing_core::resolve::resolve_variant(&case, "consistent", &inputs.targets).unwrap();
+    let resolved =
+        piezowing_core::resolve::resolve_variant(&case, "consistent", &inputs.targets).unwrap();
     let exact = form_answer(&resolved.model, form, &[90.0, 120.0])
         .unwrap()
         .unwrap();

@@ -52,7 +52,7 @@ fn newton_on_an_affine_map_finds_the_fixed_point_and_the_multipliers() {
     assert!((orbit.multipliers[0].im.abs() - rho * alpha.sin()).abs() < 1e-8);
     assert!(orbit.is_stable());
     // The affine map is solved in one step; the second only confirms.
-    assert!(orbit.iterations <= 2);
+    assert!(orbit.report.iterations <= 2);
 }
 
 #[test]
@@ -150,14 +150,71 @@ fn a_kept_monodromy_finds_the_same_fixed_point_in_fewer_period_maps() {
     };
     let (newton, chord) = (solve(0.0), solve(1e-2));
     assert!(
-        chord.periods < newton.periods,
+        chord.report.evaluations < newton.report.evaluations,
         "{} vs {}",
-        chord.periods,
-        newton.periods
+        chord.report.evaluations,
+        newton.report.evaluations
     );
     for (a, b) in chord.state.iter().zip(&newton.state) {
         assert!((a - b).abs() < 1e-10, "{a} vs {b}");
     }
     let p = Bent.period_map(&chord.state).unwrap();
     assert!((p[0] - chord.state[0]).abs() < 1e-10 && (p[1] - chord.state[1]).abs() < 1e-10);
+}
+
+/// A map that gives its monodromy exactly (as the two-state orbits of Eq. (11) do, from their
+/// variational equations) finds the finite-difference solver's fixed point, to the
+/// differences' error, with one map evaluation per iteration instead of 1 + n, in no more
+/// iterations.
+#[test]
+fn an_exact_monodromy_finds_the_same_fixed_point_with_one_map_per_iteration() {
+    struct Exact;
+    fn bent(y: &[f64]) -> Vec<f64> {
+        vec![
+            0.5 * y[0] + 0.1 * y[1] * y[1] + 1.0,
+            0.3 * y[1] + 0.05 * y[0] * y[0],
+        ]
+    }
+    impl PeriodMap for Exact {
+        fn dimension(&self) -> usize {
+            2
+        }
+        fn weights(&self) -> Vec<f64> {
+            vec![1.0, 1.0]
+        }
+        fn period_map(&self, y: &[f64]) -> Result<Vec<f64>> {
+            Ok(bent(y))
+        }
+        fn period_map_and_monodromy(&self, y: &[f64]) -> Option<Result<(Vec<f64>, Vec<f64>)>> {
+            Some(Ok((bent(y), vec![0.5, 0.2 * y[1], 0.1 * y[0], 0.3])))
+        }
+    }
+    struct Differenced;
+    impl PeriodMap for Differenced {
+        fn dimension(&self) -> usize {
+            2
+        }
+        fn weights(&self) -> Vec<f64> {
+            vec![1.0, 1.0]
+        }
+        fn period_map(&self, y: &[f64]) -> Result<Vec<f64>> {
+            Ok(bent(y))
+        }
+    }
+    let settings = ShootingSettings::default();
+    let exact = newton_shooting(&Exact, &[2.0, 0.2], &settings).unwrap();
+    let differenced = newton_shooting(&Differenced, &[2.0, 0.2], &settings).unwrap();
+    assert_eq!(exact.report.evaluations, exact.report.iterations);
+    assert_eq!(
+        differenced.report.evaluations,
+        3 * differenced.report.iterations
+    );
+    for (a, b) in exact.state.iter().zip(&differenced.state) {
+        assert!((a - b).abs() < 1e-9, "{a} vs {b}");
+    }
+    let fixed = bent(&exact.state);
+    for (a, b) in fixed.iter().zip(&exact.state) {
+        assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+    }
+    assert!(exact.report.iterations <= differenced.report.iterations);
 }

@@ -9,7 +9,7 @@ pub struct FoldPoint {
     pub start: ModalState,
     pub drive_rad_s: f64,
     /// The period map at the fold (with second derivatives).
-    pub map: PeriodMap,
+    pub map: VariationalPeriod,
     /// The bordered test function g at the solution (zero at the fold).
     pub test_function: f64,
     pub iterations: usize,
@@ -70,7 +70,7 @@ pub fn locate_fold<M: DriveFamily>(
     guess: ModalState,
     guess_drive_rad_s: f64,
     scaling: &Scaling,
-    settings: &NewtonSettings,
+    settings: &Termination,
     tolerances: Tolerances,
 ) -> Result<FoldPoint> {
     let mut u = scaling.to_scaled(guess, guess_drive_rad_s);

@@ -3,8 +3,10 @@
 //! of a stepped-sine sweep), with the variational monodromy instead of forcing cycles of
 //! transient, and the sampled period of the answer as the check of its convergence.
 
+use super::fixed_drive::monodromy_period;
 use super::*;
 use crate::numerics::periodic::sampled_period;
+use crate::numerics::periodic_orbit::exact_correction;
 
 /// Largest first Newton correction from a warm start, relative to the orbit it points to,
 /// for which the start is taken to lie in that orbit's basin. A step of a sweep that ends on
@@ -108,103 +110,6 @@ pub struct WarmOrbit {
     pub monodromy: Matrix2,
     /// The integrations' counters, summed.
     pub stats: Stats,
-}
-
-/// The state and its monodromy Φ = ∂y/∂y0 along one period: [q, q̇, Φ00, Φ01, Φ10, Φ11].
-/// The variational equations of [`FlowSensitivities`] to first order without the drive
-/// sensitivity, which Newton's method at a fixed drive does not need.
-#[derive(Debug, Clone, Copy, PartialEq)]
-struct StateAndMonodromy {
-    values: [f64; 6],
-}
-
-impl OdeState for StateAndMonodromy {
-    fn combine_into(out: &mut Self, base: Option<&Self>, h: f64, terms: &[(f64, &Self)]) {
-        combine_values(
-            &mut out.values,
-            base.map(|b| b.values.as_slice()),
-            h,
-            terms,
-            |k| &k.values,
-        );
-    }
-
-    /// The error of the state alone, as [`FlowSensitivities`]: the same steps as a plain
-    /// integration of the state.
-    fn error_norm(err: &Self, y0: &Self, y1: &Self, tol: &Tolerances, rate_scale: f64) -> f64 {
-        let state = |x: &Self| ModalState {
-            q: x.values[0],
-            q_dot: x.values[1],
-        };
-        ModalState::error_norm(&state(err), &state(y0), &state(y1), tol, rate_scale)
-    }
-
-    fn max_abs_coordinate(&self) -> f64 {
-        if self.values.iter().all(|v| v.is_finite()) {
-            self.values[0].abs()
-        } else {
-            f64::NAN
-        }
-    }
-}
-
-/// y' = f and Φ' = f_y Φ.
-struct Linearised<'a, M> {
-    model: &'a M,
-}
-
-impl<M: DriveFamily> System<StateAndMonodromy> for Linearised<'_, M> {
-    fn rhs_into(&self, t: f64, x: &StateAndMonodromy, dx: &mut StateAndMonodromy) {
-        let v = &x.values;
-        let y = ModalState {
-            q: v[0],
-            q_dot: v[1],
-        };
-        let (dy, f_y) = self.model.rhs_and_jacobian(t, &y);
-        let rate = mat_mul(&f_y, &[[v[2], v[3]], [v[4], v[5]]]);
-        dx.values = [
-            dy.q, dy.q_dot, rate[0][0], rate[0][1], rate[1][0], rate[1][1],
-        ];
-    }
-}
-
-/// The one-period map from `start` and its monodromy matrix, as [`period_map`] computes them
-/// (the same steps and numbers), without the drive's derivatives.
-struct MonodromyPeriod {
-    end: ModalState,
-    start: ModalState,
-    monodromy: Matrix2,
-    stats: Stats,
-}
-
-impl MonodromyPeriod {
-    fn residual(&self) -> [f64; 2] {
-        [self.end.q - self.start.q, self.end.q_dot - self.start.q_dot]
-    }
-}
-
-fn monodromy_period<M: DriveFamily>(
-    model: &M,
-    start: ModalState,
-    tolerances: Tolerances,
-) -> Result<MonodromyPeriod> {
-    let drive = model.drive_rad_s();
-    let period = crate::numerics::forced::drive_period_s(drive)?;
-    let mut x = StateAndMonodromy {
-        values: [start.q, start.q_dot, 1.0, 0.0, 0.0, 1.0],
-    };
-    let mut integrator = Integrator::new(tolerances, period / 50.0, drive, &x);
-    integrator.advance(&Linearised { model }, 0.0, &mut x, period)?;
-    let v = x.values;
-    Ok(MonodromyPeriod {
-        end: ModalState {
-            q: v[0],
-            q_dot: v[1],
-        },
-        start,
-        monodromy: [[v[2], v[3]], [v[4], v[5]]],
-        stats: integrator.stats,
-    })
 }
 
 // ANCHOR: warm_start
@@ -317,8 +222,7 @@ pub fn warm_start_within<M: DriveFamily>(
         };
         stats += map.stats;
         periods += 1;
-        let jacobian = identity_minus(&map.monodromy);
-        let Ok(delta) = solve2(&jacobian, neg(map.residual()), "warm-start Newton step") else {
+        let Ok(delta) = shooting_step(&map.monodromy, map.residual()) else {
             return Ok(gave_up(periods, stats));
         };
         y = add(y, delta);
@@ -345,7 +249,7 @@ pub fn warm_start_within<M: DriveFamily>(
             periods += 1;
             let end = cycle[cycle.len() - 1].1;
             let residual = [end.q - y.q, end.q_dot - y.q_dot];
-            let Ok(chord) = solve2(&jacobian, neg(residual), "warm-start chord step") else {
+            let Ok(chord) = shooting_step(&map.monodromy, residual) else {
                 return Ok(gave_up(periods, stats));
             };
             let correction = basin.relative(chord, y);
@@ -431,8 +335,12 @@ fn largest_multiplier(monodromy: &Matrix2) -> f64 {
     a.modulus().max(b.modulus())
 }
 
-fn neg(r: [f64; 2]) -> [f64; 2] {
-    [-r[0], -r[1]]
+/// The one periodic-orbit solver's Newton step (I − M) Δ = φ_T(y) − y
+/// ([`exact_correction`]) with the monodromy M at hand.
+fn shooting_step(monodromy: &Matrix2, residual: [f64; 2]) -> Result<[f64; 2]> {
+    let m = monodromy;
+    let d = exact_correction(&[m[0][0], m[0][1], m[1][0], m[1][1]], &residual)?;
+    Ok([d[0], d[1]])
 }
 
 /// An integration that diverges or whose step underflows as `None` (the warm start gives up);
