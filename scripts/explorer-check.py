@@ -15,7 +15,10 @@ natively with `--json`, and each shown number is compared with the command line'
 It records the time from the input change to the end of the redraw, laid out (the median of three
 repetitions of each change, so that another process on the shared cores does not decide it; the
 slowest is reported too), and fails above --max-redraw-ms (50). It also reports the time to the
-next animation frame, the one that puts the redraw on the screen.
+next animation frame, the one that puts the redraw on the screen. The two lift curves are drawn
+just after the point (the page asks the module for them once the point is on the screen): the time
+from the input to the curves drawn is recorded too, and fails above --max-curves-ms (200); the
+curves must be those of the redraw shown.
 With --screenshots DIR it saves the explorer at 1280 and 800 px wide.
 
 Chromium is driven over the DevTools protocol on a pipe (--remote-debugging-pipe), so nothing but
@@ -133,7 +136,18 @@ window.__pwCheck = {
     const finished = await done;
     // The next animation frame after the redraw: the frame that puts it on the screen.
     const frame = await new Promise(resolve => requestAnimationFrame(() => resolve(performance.now())));
-    return Object.assign(this.collect(), {inputToRedrawMs: finished - started, inputToFrameMs: frame - started});
+    // Then the lift curves, which the page draws after the point (none after a refused input).
+    const curves = await new Promise((resolve, reject) => {
+      const poll = () => {
+        if (root.dataset.state !== 'ok') resolve(null);
+        else if (root.dataset.curvesDrawn === root.dataset.redraws) resolve(performance.now());
+        else if (performance.now() - started > 30000) reject(new Error('the lift curves were not drawn in 30 s'));
+        else setTimeout(poll, 1);
+      };
+      poll();
+    });
+    return Object.assign(this.collect(), {inputToRedrawMs: finished - started, inputToFrameMs: frame - started,
+      inputToCurvesMs: curves === null ? null : curves - started, curvesMs: Number(root.dataset.curvesMs)});
   },
   box() {
     const r = this.root().getBoundingClientRect();
@@ -464,6 +478,8 @@ def main():
     ap.add_argument("--chromium", default=shutil.which("chromium") or "/usr/bin/chromium")
     ap.add_argument("--tolerance", type=float, default=1e-12, help="largest relative difference")
     ap.add_argument("--max-redraw-ms", type=float, default=50.0, help="largest time from input to redraw")
+    ap.add_argument("--max-curves-ms", type=float, default=200.0,
+                    help="largest time from input to the lift curves drawn (they follow the point)")
     ap.add_argument("--screenshots", help="folder for screenshots at 1280 and 800 px wide")
     args = ap.parse_args()
 
@@ -487,6 +503,7 @@ def main():
     timings = []
     frames = []
     slowest = []
+    curve_times = []
     worst = 0.0
     try:
         page = Page(browser, 1280, 900)
@@ -504,10 +521,12 @@ def main():
             seen = page.evaluate(f"__pwCheck.apply({json.dumps(point)})")
             # The same change twice more, for the time: the median of three is the machine's
             # time, not another process's (two cores are shared with whatever else runs).
-            samples = [seen["inputToRedrawMs"]] + [
-                page.evaluate(f"__pwCheck.apply({json.dumps(point)})")["inputToRedrawMs"] for _ in range(2)]
-            seen["inputToRedrawMs"] = sorted(samples)[1]
-            seen["slowestMs"] = max(samples)
+            again = [page.evaluate(f"__pwCheck.apply({json.dumps(point)})") for _ in range(2)]
+            samples = sorted([seen["inputToRedrawMs"]] + [a["inputToRedrawMs"] for a in again])
+            seen["inputToRedrawMs"] = samples[1]
+            seen["slowestMs"] = samples[-1]
+            if seen["inputToCurvesMs"] is not None:
+                seen["inputToCurvesMs"] = sorted([seen["inputToCurvesMs"]] + [a["inputToCurvesMs"] for a in again])[1]
             if seen["drawn"] != seen["redraws"] and seen["state"] == "ok":
                 failures.append(f"the chart is of redraw {seen['drawn']}, the numbers of redraw {seen['redraws']}")
             if point.get("expect_error"):
@@ -525,10 +544,17 @@ def main():
                     failures.append(f"input to redraw took {seen['inputToRedrawMs']:.1f} ms (limit {args.max_redraw_ms:g} ms)")
                 frames.append(seen["inputToFrameMs"])
                 slowest.append(seen["slowestMs"])
+                if seen["inputToCurvesMs"] is not None:
+                    curve_times.append(seen["inputToCurvesMs"])
+                    if seen["inputToCurvesMs"] > args.max_curves_ms:
+                        failures.append(f"input to the lift curves took {seen['inputToCurvesMs']:.1f} ms "
+                                        f"(limit {args.max_curves_ms:g} ms)")
                 detail = (f"{compared} values, max relative difference {d:.1e}{f' ({where})' if where else ''}; input to redraw "
                           f"{seen['inputToRedrawMs']:.1f} ms, median of 3, slowest {seen['slowestMs']:.1f} ms "
                           f"(compute {seen['computeMs']:.1f} ms, compute and draw "
-                          f"{seen['redrawMs']:.1f} ms; on screen with the frame after {seen['inputToFrameMs']:.1f} ms)")
+                          f"{seen['redrawMs']:.1f} ms; on screen with the frame after {seen['inputToFrameMs']:.1f} ms); "
+                          f"the lift curves drawn {seen['inputToCurvesMs']:.1f} ms after the input "
+                          f"(computed and drawn in {seen['curvesMs']:.1f} ms)")
             if failures:
                 n_failed += 1
                 print(f"explorer-check: FAIL {point['what']}: {detail}")
@@ -578,6 +604,10 @@ def main():
               f"max {timings[-1]:.1f} ms (to the frame that shows it: median {frames[len(frames) // 2]:.1f} ms, "
               f"max {frames[-1]:.1f} ms; slowest single redraw {max(slowest):.1f} ms); max relative difference to the "
               f"command line {worst:.1e}")
+    if curve_times:
+        curve_times.sort()
+        print(f"explorer-check: input to the lift curves over {len(curve_times)} points: median "
+              f"{curve_times[len(curve_times) // 2]:.1f} ms, max {curve_times[-1]:.1f} ms")
     print(f"explorer-check: {'ok' if n_failed == 0 else 'FAIL'}: {len(POINTS) - n_failed if n_failed <= len(POINTS) else 0} "
           f"of {len(POINTS)} point(s) pass")
     return 1 if n_failed else 0

@@ -13,8 +13,8 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use serde_json::{json, Value};
 
 use piezowing_explorer::ffi::{
-    piezowing_alloc, piezowing_explore, piezowing_free, piezowing_load, piezowing_reply_len,
-    piezowing_reply_ptr,
+    piezowing_alloc, piezowing_curves, piezowing_explore, piezowing_free, piezowing_load,
+    piezowing_reply_len, piezowing_reply_ptr,
 };
 use piezowing_explorer::{explore, read_data, ExploreRequest as Inputs, ExplorerData, Panel};
 use piezowing_model::error::ErrorKind;
@@ -207,7 +207,7 @@ fn the_explorer_computes_what_its_commands_compute() {
             assert_same(&json!(f), &structure["model_form"], &what);
         }
         // A point of each lift curve is the `aero` command at that speed or pitch.
-        let Panel::Ok(curves) = &e.curves else {
+        let Some(Panel::Ok(curves)) = &e.curves else {
             panic!("{what}: {:?}", e.curves)
         };
         let k = curves.speed.values.len() / 3;
@@ -413,12 +413,32 @@ fn the_exports_answer_in_json_and_refuse_garbage() {
         "{reply}"
     );
     assert_eq!(reply["error"]["kind"], "input", "{reply}");
-    let inputs = start(&data, "paper", 90.0);
+    let (status, reply) = curves();
+    assert_eq!(status, 1, "no curves after a refused request: {reply}");
+    assert_eq!(reply["error"]["kind"], "input", "{reply}");
+    // The point first, then its curves: together the one-call redraw.
+    let inputs = start(&data, "consistent", 90.0);
     let text = json!(inputs);
     let (status, reply) = call(piezowing_explore, &text.to_string());
     assert_eq!(status, 0, "{reply}");
-    let direct = explore(&data, &inputs).unwrap();
+    let mut direct = explore(&data, &inputs).unwrap();
+    let drawn_after = direct.curves.take();
     assert_eq!(reply["ok"], json!(direct));
+    assert!(
+        reply["ok"].get("curves").is_none(),
+        "the point comes without its curves"
+    );
+    let (status, reply) = curves();
+    assert_eq!(status, 0, "{reply}");
+    assert_eq!(Some(reply), drawn_after.map(|c| json!(c)));
     // SAFETY: a null pointer is refused before it is read.
     assert_eq!(unsafe { piezowing_explore(std::ptr::null(), 0) }, 1);
+}
+
+/// The lift curves of the last redraw, and its reply.
+fn curves() -> (u32, Value) {
+    let status = piezowing_curves();
+    // SAFETY: the reply stays valid until the next call on this thread.
+    let reply = unsafe { std::slice::from_raw_parts(piezowing_reply_ptr(), piezowing_reply_len()) };
+    (status, serde_json::from_slice(reply).unwrap())
 }

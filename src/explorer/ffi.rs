@@ -2,7 +2,8 @@
 //!
 //! 1. `piezowing_alloc(len)` reserves `len` bytes; the page writes UTF-8 JSON there;
 //! 2. `piezowing_load(ptr, len)` reads the explorer's data once, `piezowing_explore(ptr, len)`
-//!    computes one redraw from the inputs; each returns 0 on success and 1 on an error;
+//!    computes the point of one redraw from the inputs, and `piezowing_curves()` its lift
+//!    curves (drawn just after the point); each returns 0 on success and 1 on an error;
 //! 3. the reply, JSON `{"ok": …}` or `{"error": {"kind", "message", "key"}}`, is at
 //!    `piezowing_reply_ptr()`, of
 //!    `piezowing_reply_len()` bytes, until the next call;
@@ -15,11 +16,13 @@ use std::cell::RefCell;
 
 use piezowing_model::error::{Error, Result};
 
-use crate::{explore_json, read_data, ExplorerData, Reply};
+use crate::{explore_point_json, read_data, CurveSource, ExplorerData, Reply};
 
 thread_local! {
     static DATA: RefCell<Option<ExplorerData>> = const { RefCell::new(None) };
     static REPLY: RefCell<Vec<u8>> = const { RefCell::new(Vec::new()) };
+    /// The lift curves' source of the last redraw that drew a point.
+    static CURVES: RefCell<Option<CurveSource>> = const { RefCell::new(None) };
 }
 
 fn set_reply(text: String) {
@@ -90,17 +93,38 @@ pub unsafe extern "C" fn piezowing_load(ptr: *const u8, len: usize) -> u32 {
 /// `ptr` must point to `len` initialised bytes.
 #[unsafe(no_mangle)]
 pub unsafe extern "C" fn piezowing_explore(ptr: *const u8, len: usize) -> u32 {
-    let reply = match unsafe { text(ptr, len) } {
+    let (reply, source) = match unsafe { text(ptr, len) } {
         Ok(inputs) => DATA.with(|d| match d.borrow().as_ref() {
-            Some(data) => explore_json(data, inputs),
-            None => Reply::of(Err(Error::invalid(
-                "explorer data",
-                "(none)",
-                "no explorer data loaded (call piezowing_load first)",
-            ))),
+            Some(data) => explore_point_json(data, inputs),
+            None => (
+                Reply::of(Err(Error::invalid(
+                    "explorer data",
+                    "(none)",
+                    "no explorer data loaded (call piezowing_load first)",
+                ))),
+                None,
+            ),
         }),
-        Err(e) => Reply::of(Err(e)),
+        Err(e) => (Reply::of(Err(e)), None),
     };
+    let failed = matches!(reply, Reply::Error(_));
+    set_reply(reply.to_json());
+    CURVES.with(|c| *c.borrow_mut() = source);
+    u32::from(failed)
+}
+
+/// The lift curves of the last redraw that drew a point; 0 on success, 1 with an error reply
+/// (no such redraw, or no structural solution to fly on).
+#[unsafe(no_mangle)]
+pub extern "C" fn piezowing_curves() -> u32 {
+    let reply = CURVES.with(|c| match c.borrow().as_ref() {
+        Some(source) => Reply::from(source.curves()),
+        None => Reply::of(Err(Error::invalid(
+            "lift curves",
+            "(none)",
+            "no redraw to fly them from (call piezowing_explore first, with valid inputs)",
+        ))),
+    });
     let failed = matches!(reply, Reply::Error(_));
     set_reply(reply.to_json());
     u32::from(failed)

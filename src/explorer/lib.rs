@@ -19,7 +19,9 @@ use piezowing_core::api::document::ErrorBody;
 use piezowing_core::api::explore::schema::SCHEMA_VERSION;
 use piezowing_model::error::{Error, Result};
 
-pub use piezowing_core::api::explore::{explore, ExploreRequest, Explored, ExplorerData, Panel};
+pub use piezowing_core::api::explore::{
+    explore, explore_point, CurveSource, Curves, ExploreRequest, Explored, ExplorerData, Panel,
+};
 
 /// A reply of the module: `{"ok": …}`, or `{"error": {"kind", "message", "key"}}`.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -50,6 +52,15 @@ impl<T: Serialize> Reply<T> {
     }
 }
 
+impl<T> From<Panel<T>> for Reply<T> {
+    fn from(panel: Panel<T>) -> Self {
+        match panel {
+            Panel::Ok(t) => Reply::Ok(t),
+            Panel::Error(e) => Reply::Error(e),
+        }
+    }
+}
+
 /// Read the explorer's data (the JSON of `configurations.js`), refusing another schema
 /// version.
 pub fn read_data(json: &str) -> Result<ExplorerData> {
@@ -65,11 +76,24 @@ pub fn read_data(json: &str) -> Result<ExplorerData> {
     Ok(data)
 }
 
-/// One redraw from the request's JSON text.
+/// One redraw from the request's JSON text, its lift curves with it.
 pub fn explore_json(data: &ExplorerData, request_json: &str) -> Reply<Explored> {
-    Reply::of(
-        serde_json::from_str::<ExploreRequest>(request_json)
-            .map_err(|e| Error::invalid("inputs", "(JSON)", e.to_string()))
-            .and_then(|request| explore(data, &request)),
-    )
+    Reply::of(request_of(request_json).and_then(|request| explore(data, &request)))
+}
+
+/// The point of one redraw from the request's JSON text, and what its lift curves are flown
+/// from (the page asks for them just after drawing the point: [`CurveSource::curves`]).
+pub fn explore_point_json(
+    data: &ExplorerData,
+    request_json: &str,
+) -> (Reply<Explored>, Option<CurveSource>) {
+    match request_of(request_json).and_then(|request| explore_point(data, &request)) {
+        Ok((explored, source)) => (Reply::Ok(explored), Some(source)),
+        Err(e) => (Reply::of(Err(e)), None),
+    }
+}
+
+fn request_of(request_json: &str) -> Result<ExploreRequest> {
+    serde_json::from_str::<ExploreRequest>(request_json)
+        .map_err(|e| Error::invalid("inputs", "(JSON)", e.to_string()))
 }

@@ -114,6 +114,11 @@
     } finally {
       wasm.piezowing_free(ptr, bytes.length);
     }
+    return lastModuleReply();
+  }
+
+  // The module's last reply, as JSON.
+  function lastModuleReply() {
     const out = new Uint8Array(wasm.memory.buffer, wasm.piezowing_reply_ptr(), wasm.piezowing_reply_len());
     return JSON.parse(decoder.decode(out));
   }
@@ -216,6 +221,10 @@
   let scheduled = false;
   let redraws = 0;
   let lastReply = null;
+  // The lift curves drawn last, the redraw they belong to, and the pending request's number.
+  let lastCurves = null;
+  let curvesOf = 0;
+  let curvesToken = 0;
 
   // Recompute as soon as the event that changed an input is handled: changes made together
   // (a reset, a switch of configuration) are one computation. A slider sends at most one input
@@ -676,13 +685,12 @@
   // Two panels side by side: the reported lift (g, as the aerodynamics panel reports it) against
   // the flight speed at the set θa, and against θa at the set speed, at the operating tip; a
   // point whose checks fail is ringed. The module's numbers are drawn as they are.
-  function drawCurves(reply, layout) {
+  function drawCurves(reply, c, layout) {
     const width = layout.width;
     const height = 240;
     const g = sized(parts.curves, width, height, layout);
     g.fillStyle = layout.fg;
     parts.curvesLegend.textContent = '';
-    const c = reply.curves;
     if ('error' in c) {
       g.fillText(`No lift curves: ${c.error.message}`, 10, 24);
       return;
@@ -731,7 +739,8 @@
     if (!lastReply || !('ok' in lastReply)) return;
     const r = lastReply.ok;
     const doc = {request: r.request, commands: r.commands, model: r.model, structure: r.structure,
-      model_form: r.model_form, aero: r.aero, curves: r.curves, warnings: r.warnings};
+      model_form: r.model_form, aero: r.aero, curves: curvesOf === redraws ? lastCurves : null,
+      warnings: r.warnings};
     const blob = new Blob([JSON.stringify(doc, null, 2) + '\n'], {type: 'application/json'});
     const a = el('a', {href: URL.createObjectURL(blob), download: `piezowing-${r.configuration}-${r.voltage_v}V.json`});
     document.body.appendChild(a);
@@ -759,6 +768,7 @@
     }
     const computed = performance.now();
     redraws += 1;
+    curvesToken += 1;
     lastReply = reply;
     // On a refused input the last results stay, dimmed: they belong to the last valid inputs.
     root.classList.toggle('pw-stale', 'error' in reply);
@@ -773,7 +783,7 @@
       drawAero(r);
       drawChecks(r);
       drawCommands(r);
-      drawCurves(r, layout);
+      scheduleCurves(r, layout);
       writeLink();
       root.dataset.state = 'ok';
     }
@@ -783,6 +793,33 @@
     root.dataset.computeMs = (computed - started).toFixed(2);
     root.dataset.redrawMs = (finished - started).toFixed(2);
     parts.status.textContent = `Computed by the WebAssembly module in ${(computed - started).toFixed(1)} ms, drawn in ${(finished - computed).toFixed(1)} ms.`;
+  }
+
+  // The lift curves just after the point is on the screen: two sweeps of cycle averages, most
+  // of a redraw's work where the span is strip-integrated, so the point's numbers never wait
+  // for them. The module flies them from the point it computed last; a newer redraw cancels a
+  // pending request.
+  function scheduleCurves(r, layout) {
+    const token = curvesToken;
+    const of = redraws;
+    requestAnimationFrame(() => setTimeout(() => {
+      if (token !== curvesToken) return;
+      const started = performance.now();
+      let c;
+      try {
+        wasm.piezowing_curves();
+        c = lastModuleReply();
+      } catch (e) {
+        c = {error: {kind: 'model', message: `the model stopped unexpectedly (${e})`}};
+      }
+      lastCurves = c;
+      curvesOf = of;
+      drawCurves(r, c, layout);
+      const ms = performance.now() - started;
+      root.dataset.curvesMs = ms.toFixed(2);
+      root.dataset.curvesDrawn = String(of);
+      parts.status.textContent += ` The lift curves: ${ms.toFixed(1)} ms after.`;
+    }, 0));
   }
 
   // ------------------------------------------------------------------ start
@@ -810,7 +847,10 @@
   // the module's busy functions with its optimising compiler once they have run a little, so
   // the reader's first change is as fast as the later ones.
   const warmUp = () => {
-    for (let i = 0; i < 2; i++) call('piezowing_explore', JSON.stringify(inputs()));
+    for (let i = 0; i < 2; i++) {
+      call('piezowing_explore', JSON.stringify(inputs()));
+      wasm.piezowing_curves();
+    }
   };
   instantiate().then(() => {
     redraw();

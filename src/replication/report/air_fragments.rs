@@ -72,6 +72,7 @@ fn air_sentence(
 /// The fragment `air_damping`.
 pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<String> {
     let mut rows = vec![];
+    let mut lattice_rows = vec![];
     let mut sentences = vec![];
     let mut lattice_sentences = vec![];
     for name in CONFIGURATIONS {
@@ -106,11 +107,13 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
                 holds(&coupled),
                 left.value.map_or("none".into(), fmt_sig),
             ]);
-            rows.last_mut().expect("a row was just pushed").extend(
-                value_and_verdict(&lattice)
-                    .into_iter()
-                    .chain(value_and_verdict(&lattice_tip)),
-            );
+            if lattice.is_some() || lattice_tip.is_some() {
+                let mut row = vec![format!("\"{name}\""), format!("{}", volts.0)];
+                row.push(fmt_sig(air_ratio));
+                row.extend(value_and_verdict(&lattice));
+                row.extend(value_and_verdict(&lattice_tip));
+                lattice_rows.push(row);
+            }
             if first.is_none()
                 && ctx
                     .inputs
@@ -141,13 +144,18 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
         "tip with both (mm)",
         "holds",
         "structural ζ for the same tip",
+    ];
+    let lattice_header = [
+        "configuration",
+        "V",
+        "air's ζ, DeLaurier",
         "air's ζ, vortex lattice",
         "holds",
         "tip with the lattice's air (mm)",
         "holds",
     ];
     Ok(format!(
-        "{}\n{} {}\n\nThe air's ζ is one wing's cycle-mean input power in DeLaurier's section model \
+        "{}\n{}\n\n{}\n{}\n\nThe air's ζ is one wing's cycle-mean input power in DeLaurier's section model \
          (dP_in = dN ḣ cos(θ − θa) + dF_X ḣ sin(θ − θa), over the span) over M ω_n ω² a², the \
          power the single mode's viscous term 2ζMω_n q̇ would dissipate at the same tip a; the \
          tip with both is the fixed point a = A(ζ + ζ_air(a)). The vortex lattice's ζ is the same \
@@ -159,6 +167,7 @@ pub fn air_damping_markdown(beyond: &[HeadlineValue], ctx: &Context) -> Result<S
          `uvlm_air_damping_ratio_*`, `uvlm_tip_amplitude_*_coupled`).\n",
         markdown_table(&header, &rows),
         sentences.join(" "),
+        markdown_table(&lattice_header, &lattice_rows),
         lattice_sentences.join(" ")
     ))
 }

@@ -24,7 +24,8 @@ use piezowing_model::structure::steady::SteadyResult;
 use piezowing_model::validity::{check_descriptions, CheckDescription, MMS_DETUNING_LIMIT};
 
 use crate::api::aero::{
-    aero_curve, fly, motions_of, prepare, AeroAnswer, AeroCurve, AeroRequest, CurveAxis, Kinematics,
+    aero_curve, fly, motions_of, prepare, AeroAnswer, AeroCurve, AeroRequest, CurveAxis, Flight,
+    Kinematics, Motion,
 };
 use crate::api::document::ErrorBody;
 use crate::api::response::{response_settled, ResponseAnswer, ResponseRequest};
@@ -168,7 +169,10 @@ pub struct Explored {
     /// The better model form asked for, at the voltage (`--model`), with its verdict.
     pub model_form: Option<Panel<FormAnswer>>,
     pub aero: Panel<AeroResult>,
-    pub curves: Panel<Curves>,
+    /// The lift curves, where asked for with the point ([`explore`]); the page draws them just
+    /// after the point ([`explore_point`], [`CurveSource::curves`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub curves: Option<Panel<Curves>>,
     pub response: Panel<Response>,
     pub commands: Commands,
     /// Inputs outside the plausibility envelope, and what settling did.
@@ -244,10 +248,22 @@ fn damping_kind(origin: &DampingOrigin) -> &'static str {
     }
 }
 
-/// Everything one redraw shows, for the request. A refused input (a value outside its key's
-/// rule, an unknown configuration) or a configuration that cannot be settled is the error; a
-/// panel without a result says why, with the error's kind.
+/// Everything one redraw shows, for the request, with its lift curves ([`Curves`]). A refused
+/// input (a value outside its key's rule, an unknown configuration) or a configuration that
+/// cannot be settled is the error; a panel without a result says why, with the error's kind.
 pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored> {
+    let (mut explored, source) = explore_point(data, request)?;
+    explored.curves = Some(source.curves());
+    Ok(explored)
+}
+
+/// The point of a redraw without its lift curves, and what they are flown from: the page
+/// draws the point first and the curves (two sweeps of cycle averages, most of a redraw's
+/// work in a strip-integrated configuration) just after, from the same flight and motion.
+pub fn explore_point(
+    data: &ExplorerData,
+    request: &ExploreRequest,
+) -> Result<(Explored, CurveSource)> {
     let s = settle(data, request)?;
     let name = &s.configuration.name;
     let settling = s.settling();
@@ -290,24 +306,6 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
             .and_then(|m| fly(&aero_request, &flight, &m))
             .map(|a| AeroResult::of(a, &flight.spec.description)),
     );
-    let sliders = &data.presentation.sliders;
-    let points = data.presentation.curve_points;
-    let curves = Panel::of(motions.and_then(|m| {
-        Ok(Curves {
-            speed: aero_curve(
-                &flight,
-                &m[0],
-                CurveAxis::SpeedMS,
-                &over(&sliders.flight_speed_m_s, points),
-            )?,
-            theta_a: aero_curve(
-                &flight,
-                &m[0],
-                CurveAxis::ThetaADeg,
-                &over(&sliders.theta_a_deg, points),
-            )?,
-        })
-    }));
     let (from_hz, to_hz) = response_range(model, s.voltage_v, framing);
     let natural_hz = model.coefficients.frequency_hz();
     let response = Panel::of(
@@ -329,7 +327,7 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
     let provenance = loaded.provenance(settled);
     let mut warnings = provenance.warnings;
     warnings.extend(provenance.notes);
-    Ok(Explored {
+    let explored = Explored {
         configuration: name.clone(),
         request: request.clone(),
         voltage_v: s.voltage_v,
@@ -346,9 +344,40 @@ pub fn explore(data: &ExplorerData, request: &ExploreRequest) -> Result<Explored
         structure: steady,
         model_form,
         aero: aero_panel,
-        curves,
+        curves: None,
         response,
         warnings,
         checks: check_descriptions(),
-    })
+    };
+    let sliders = &data.presentation.sliders;
+    let points = data.presentation.curve_points;
+    let source = CurveSource {
+        motion: motions.map(|m| m[0].clone()),
+        speeds_m_s: over(&sliders.flight_speed_m_s, points),
+        thetas_a_deg: over(&sliders.theta_a_deg, points),
+        flight,
+    };
+    Ok((explored, source))
+}
+
+/// What a redraw's lift curves are flown from: its prepared flight, the motion of its
+/// structure (or why there is none), and the speeds (m/s) and pitches θa (deg) of the curves.
+pub struct CurveSource {
+    flight: Flight,
+    motion: Result<Motion>,
+    speeds_m_s: Vec<f64>,
+    thetas_a_deg: Vec<f64>,
+}
+
+impl CurveSource {
+    /// The lift curves against the flight speed and against θa, each point the `aero` row of
+    /// its operating point ([`aero_curve`]).
+    pub fn curves(&self) -> Panel<Curves> {
+        Panel::of(self.motion.clone().and_then(|m| {
+            Ok(Curves {
+                speed: aero_curve(&self.flight, &m, CurveAxis::SpeedMS, &self.speeds_m_s)?,
+                theta_a: aero_curve(&self.flight, &m, CurveAxis::ThetaADeg, &self.thetas_a_deg)?,
+            })
+        }))
+    }
 }
