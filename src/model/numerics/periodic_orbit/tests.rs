@@ -168,14 +168,17 @@ fn a_kept_monodromy_finds_the_same_fixed_point_in_fewer_period_maps() {
 /// iterations.
 #[test]
 fn an_exact_monodromy_finds_the_same_fixed_point_with_one_map_per_iteration() {
-    struct Exact;
+    /// The map of the chord test, with its monodromy given exactly or not.
+    struct Bent {
+        exact: bool,
+    }
     fn bent(y: &[f64]) -> Vec<f64> {
         vec![
             0.5 * y[0] + 0.1 * y[1] * y[1] + 1.0,
             0.3 * y[1] + 0.05 * y[0] * y[0],
         ]
     }
-    impl PeriodMap for Exact {
+    impl PeriodMap for Bent {
         fn dimension(&self) -> usize {
             2
         }
@@ -186,24 +189,13 @@ fn an_exact_monodromy_finds_the_same_fixed_point_with_one_map_per_iteration() {
             Ok(bent(y))
         }
         fn period_map_and_monodromy(&self, y: &[f64]) -> Option<Result<(Vec<f64>, Vec<f64>)>> {
-            Some(Ok((bent(y), vec![0.5, 0.2 * y[1], 0.1 * y[0], 0.3])))
-        }
-    }
-    struct Differenced;
-    impl PeriodMap for Differenced {
-        fn dimension(&self) -> usize {
-            2
-        }
-        fn weights(&self) -> Vec<f64> {
-            vec![1.0, 1.0]
-        }
-        fn period_map(&self, y: &[f64]) -> Result<Vec<f64>> {
-            Ok(bent(y))
+            self.exact
+                .then(|| Ok((bent(y), vec![0.5, 0.2 * y[1], 0.1 * y[0], 0.3])))
         }
     }
     let settings = ShootingSettings::default();
-    let exact = newton_shooting(&Exact, &[2.0, 0.2], &settings).unwrap();
-    let differenced = newton_shooting(&Differenced, &[2.0, 0.2], &settings).unwrap();
+    let exact = newton_shooting(&Bent { exact: true }, &[2.0, 0.2], &settings).unwrap();
+    let differenced = newton_shooting(&Bent { exact: false }, &[2.0, 0.2], &settings).unwrap();
     assert_eq!(exact.report.evaluations, exact.report.iterations);
     assert_eq!(
         differenced.report.evaluations,
