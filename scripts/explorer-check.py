@@ -410,9 +410,9 @@ def main():
         return 1
     binary = os.path.abspath(args.bin)
     module = os.path.join(args.html, "explorer", "module.js")
-    script = os.path.join(args.html, "explorer", "explorer.js")
-    data = os.path.join(args.html, "explorer", "configurations.js")
-    weight = sum(os.path.getsize(p) for p in (module, script, data))
+    scripts = [os.path.join(args.html, "explorer", name)
+               for name in ("format.js", "charts.js", "explorer.js", "configurations.js")]
+    weight = sum(os.path.getsize(p) for p in [module] + scripts)
     n_failed = 0
     if weight >= MAX_WEIGHT_BYTES:
         print(f"explorer-check: FAIL the module and its scripts weigh {weight} bytes (limit {MAX_WEIGHT_BYTES >> 20} MiB)")
