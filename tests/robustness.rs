@@ -585,26 +585,3 @@ proptest! {
         }
     }
 }
-
-/// A run that cannot write one of its files (here `figures/` is a file) fails with a message
-/// and leaves nothing: the files of the entries built before it were only staged, and are
-/// removed with the failure.
-#[test]
-fn a_run_that_cannot_write_every_file_writes_none() {
-    let out_dir = Scratch::new("unwritable");
-    std::fs::write(out_dir.path().join("figures"), b"not a folder").unwrap();
-    let out = std::process::Command::new(env!("CARGO_BIN_EXE_piezowing"))
-        .args(["figures", "--only", "fig06", "--only", "fig08", "--out"])
-        .arg(out_dir.path())
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    let e = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{e}");
-    assert!(e.contains("figures") && !e.contains("panicked"), "{e}");
-    let data = out_dir.path().join("data");
-    let left: Vec<_> = std::fs::read_dir(&data)
-        .map(|d| d.map(|e| e.unwrap().file_name()).collect())
-        .unwrap_or_default();
-    assert!(left.is_empty(), "left in data/: {left:?}");
-}

@@ -1,20 +1,19 @@
 //! Verification of the periodic-orbit continuation of Eq. (11) (issue 12): against multiple
-//! scales in its limit, against long time integration, against stepped sweeps, and the
-//! variational monodromy against finite differences.
+//! scales in its limit, against long time integration, and the variational monodromy against
+//! finite differences (its folds against stepped sweeps: `folds_and_jumps.rs`; the sweeps' warm
+//! starts: `warm_start.rs`).
 
 use std::f64::consts::PI;
 
 use piezowing_model::numerics::dopri5::{Integrator, ModalState};
 use piezowing_model::numerics::newton::Termination;
-use piezowing_model::numerics::periodic::{cycle_measures, tolerances};
+use piezowing_model::numerics::periodic::tolerances;
 use piezowing_model::numerics::roots::brent;
 use piezowing_model::numerics::shooting::{
-    floquet_multipliers, period_map, shoot, warm_start_orbit, Derivatives, DriveFamily, Matrix2,
-    PeriodicOrbit,
+    floquet_multipliers, period_map, shoot, Derivatives, DriveFamily, Matrix2, PeriodicOrbit,
 };
 use piezowing_model::structure::continuation::{
-    folds_of_frequency_response, frequency_response, scaling, ContinuationSettings,
-    FrequencyResponse,
+    frequency_response, scaling, ContinuationSettings, FrequencyResponse,
 };
 use piezowing_model::structure::fixtures::{consistent_model, paper_model, VOLTAGES_V};
 use piezowing_model::structure::model::StructuralModel;
@@ -293,92 +292,6 @@ fn floquet_verdicts_agree_with_long_integration() {
     }
 }
 
-/// The first-harmonic amplitude (m) of the orbit at `drive_hz` that Newton shooting finds from
-/// (q0, q̇0).
-fn first_harmonic_at(model: &StructuralModel, v: f64, drive_hz: f64, q0: f64, q_dot0: f64) -> f64 {
-    let reduced = model.reduced(v).at_drive_rad_s(2.0 * PI * drive_hz);
-    let tol = tolerances(&model.integration, model.length_m);
-    let guess = ModalState {
-        q: q0,
-        q_dot: q_dot0,
-    };
-    let orbit = shoot(
-        &reduced,
-        guess,
-        &scaling(model, v),
-        &Termination::default(),
-        tol,
-    )
-    .unwrap();
-    let map = period_map(&reduced, orbit.start, Derivatives::First, 128, tol).unwrap();
-    cycle_measures(&map.samples, 1.0 / drive_hz).1
-}
-
-/// The swept jumps lie at the continuation's folds to within the sweep's frequency step
-/// (paper configuration, where the jump region is; 0.1 Hz steps), the up sweep at the fold
-/// where the frequency turns from rising to falling, the down sweep at the other; and the
-/// consistent configuration has neither folds nor jumps.
-#[test]
-fn swept_jumps_lie_at_the_continuation_folds() {
-    let sweep_settings = SweepSettings {
-        start_hz: 38.0,
-        end_hz: 56.0,
-        ..SweepSettings::default()
-    };
-    for v in VOLTAGES_V {
-        let model = paper_model();
-        let response = frequency_response(&model, v, &ContinuationSettings::default()).unwrap();
-        let sweep = frequency_sweep(&model, v, &sweep_settings).unwrap();
-        assert_eq!(response.folds.len(), 2);
-        assert_eq!((sweep.up_jumps.len(), sweep.down_jumps.len()), (1, 1));
-        let (upper, lower) = (response.folds[0].orbit, response.folds[1].orbit);
-        let (up, down) = (sweep.up_jumps[0], sweep.down_jumps[0]);
-        println!(
-            "paper {v} V: folds {:.4} / {:.4} Hz; up jump {:.2}->{:.2} Hz, down jump {:.2}->{:.2} \
-             Hz (step {:.3} Hz)",
-            upper.drive_hz,
-            lower.drive_hz,
-            up.from_hz,
-            up.to_hz,
-            down.from_hz,
-            down.to_hz,
-            sweep.step_hz
-        );
-        assert!(up.from_hz <= upper.drive_hz && upper.drive_hz <= up.to_hz);
-        assert!(down.to_hz <= lower.drive_hz && lower.drive_hz <= down.from_hz);
-        assert!(up.amplitude_after_m < up.amplitude_before_m);
-        assert!(down.amplitude_after_m > down.amplitude_before_m);
-        // Where the up sweep is on a branch it is on the continuation's orbit: its last step
-        // before the jump against the orbit shot from the upper fold (to 1e-5).
-        let shot = first_harmonic_at(
-            &model,
-            v,
-            up.from_hz,
-            upper.start_q_m,
-            upper.start_q_dot_m_s,
-        );
-        assert!(
-            (up.amplitude_before_m - shot).abs() < 1e-5 * shot,
-            "{} vs {shot}",
-            up.amplitude_before_m
-        );
-    }
-    let model = consistent_model();
-    let response = frequency_response(&model, 120.0, &ContinuationSettings::default()).unwrap();
-    assert!(response.folds.is_empty() && response.points.iter().all(|p| p.stable));
-    let sweep = frequency_sweep(
-        &model,
-        120.0,
-        &SweepSettings {
-            start_hz: 60.0,
-            end_hz: 72.0,
-            ..SweepSettings::default()
-        },
-    )
-    .unwrap();
-    assert!(sweep.up_jumps.is_empty() && sweep.down_jumps.is_empty());
-}
-
 /// Central differences of the one-period map (plain integration, tight tolerances) against
 /// the variational monodromy M, dφ_T/dΩ and (second order) dM/d(q0, q̇0, Ω), on the unstable
 /// middle branch of the paper configuration at 120 V and on the consistent configuration at
@@ -535,32 +448,6 @@ fn monodromy_determinant_obeys_liouville() {
     }
 }
 
-/// Each fold is a turning point of the frequency with a multiplier +1 (to 1e-6), between a
-/// stable and an unstable branch, reached by the bordered Newton solve in a few iterations.
-#[test]
-fn folds_have_a_unit_multiplier_between_stable_and_unstable() {
-    let model = paper_model();
-    for v in VOLTAGES_V {
-        let r = frequency_response(&model, v, &ContinuationSettings::default()).unwrap();
-        assert_eq!(r.folds.len(), 2, "{v} V");
-        assert!(r.other_stability_changes.is_empty(), "{v} V");
-        for f in &r.folds {
-            let unit = f
-                .orbit
-                .multipliers
-                .iter()
-                .any(|m| m.im == 0.0 && (m.re - 1.0).abs() < 1e-6);
-            assert!(unit, "{v} V: {:?}", f.orbit.multipliers);
-            assert_ne!(f.stable_before, f.stable_after);
-            assert!(f.iterations <= 5);
-            let before = r.points[f.after_point].drive_hz;
-            let after = r.points[f.after_point + 1].drive_hz;
-            // The fold's frequency is beyond both neighbours, in the direction of the turn.
-            assert!(f.orbit.drive_hz >= before.max(after) || f.orbit.drive_hz <= before.min(after));
-        }
-    }
-}
-
 /// Two runs give the same numbers, bit for bit.
 #[test]
 fn continuation_is_deterministic() {
@@ -568,58 +455,6 @@ fn continuation_is_deterministic() {
     let a = frequency_response(&model, 90.0, &ContinuationSettings::default()).unwrap();
     let b = frequency_response(&model, 90.0, &ContinuationSettings::default()).unwrap();
     assert_eq!(a, b);
-}
-
-/// The folds alone are the full continuation's, bit for bit, where it has two.
-#[test]
-fn the_folds_alone_are_the_continuations() {
-    let model = paper_model();
-    let full = frequency_response(&model, 90.0, &ContinuationSettings::default()).unwrap();
-    assert_eq!(full.folds.len(), 2);
-    let alone = folds_of_frequency_response(&model, 90.0, &ContinuationSettings::default());
-    assert_eq!(alone.unwrap(), full.folds);
-}
-
-/// A warm start near a stable orbit finds it by Newton shooting (to the steady-state
-/// tolerance of the time integration from rest), and the sweep's step from there reports the
-/// same first harmonic; rest is too far from the orbit for a warm start.
-#[test]
-fn a_warm_start_reaches_the_orbit_time_integration_finds() {
-    let model = consistent_model().with_drive_hz(60.0);
-    let v = 90.0;
-    let from_rest = model.integrate_from(v, ModalState::default()).unwrap();
-    let orbit = from_rest.last_cycle[0].1;
-    let near = ModalState {
-        q: 1.05 * orbit.q,
-        q_dot: 0.97 * orbit.q_dot,
-    };
-    let reduced = model.reduced(v);
-    let tol = tolerances(&model.integration, model.static_deflection_m(v));
-    let tolerance = model.integration.steady_tolerance;
-    let samples = model.integration.samples_per_cycle;
-    let warm = warm_start_orbit(&reduced, near, near, samples, tolerance, tol)
-        .unwrap()
-        .unwrap();
-    let relative = ((warm.start.q - orbit.q).powi(2)
-        + ((warm.start.q_dot - orbit.q_dot) / model.drive_rad_s).powi(2))
-    .sqrt()
-        / orbit.q.hypot(orbit.q_dot / model.drive_rad_s);
-    assert!(relative < 1e-6, "{relative}");
-    assert!(warm.periods < 6, "{}", warm.periods);
-    let settled = model.settle_from(v, near).unwrap();
-    assert!(
-        (settled.first_harmonic_m / from_rest.first_harmonic_m - 1.0).abs() < 1e-6,
-        "{} vs {}",
-        settled.first_harmonic_m,
-        from_rest.first_harmonic_m
-    );
-    let rest = ModalState::default();
-    let rest = warm_start_orbit(&reduced, rest, rest, samples, tolerance, tol).unwrap();
-    assert_eq!(rest, None);
-    assert_eq!(
-        model.settle_from(v, ModalState::default()).unwrap(),
-        from_rest
-    );
 }
 
 /// Bad input is an input error, not a panic or a NaN.
@@ -696,115 +531,4 @@ fn continuation_timings_and_folds() {
             }
         }
     }
-}
-
-/// The folds a map takes from its sweeps' jumps (a short continuation from the sweep's last
-/// orbit before each jump) are the whole continuation's, at voltages from the onset of the
-/// jump region (52.3 V, where a direct fold solve from the sweep's orbit converged to a point
-/// 0.06 Hz away) to 150 V, on the map's default grid (30–60 Hz, 200 frequencies).
-#[test]
-fn folds_from_the_sweeps_are_the_continuations() {
-    use piezowing_model::structure::sweep::{sweep_folds, sweep_up_down};
-    let model = paper_model();
-    let grid: Vec<f64> = (0..200).map(|i| 30.0 + 30.0 * i as f64 / 199.0).collect();
-    let settings = ContinuationSettings {
-        start_hz: 30.0,
-        end_hz: 60.0,
-        ..ContinuationSettings::default()
-    };
-    let gap = SweepSettings::default().hysteresis_gap;
-    for v in [52.311_557_8, 90.0, 120.0, 150.0] {
-        let (up, down) = sweep_up_down(&model, v, &grid, &mut |_| {}).unwrap();
-        let from_sweeps = sweep_folds(&model, v, &up, &down, gap, &settings)
-            .unwrap_or_else(|| panic!("no folds from the sweeps at {v} V"));
-        let folds = folds_of_frequency_response(&model, v, &settings).unwrap();
-        let (upper, lower) = piezowing_model::structure::continuation::upper_and_lower_folds(
-            folds.iter().map(|f| (f.turn, f.orbit.drive_hz)),
-        );
-        for (name, a, b) in [
-            ("upper", from_sweeps.0, upper),
-            ("lower", from_sweeps.1, lower),
-        ] {
-            let (a, b) = (a.expect(name), b.expect(name));
-            assert!(
-                (a - b).abs() < 1e-6,
-                "{v} V {name}: sweeps {a} Hz, continuation {b} Hz"
-            );
-        }
-    }
-}
-
-/// A start too far from its orbit for a warm start (here: twice the orbit's state) settles, by
-/// chunks of integration and the shooting retried, on the orbit that integrating from it all
-/// the way finds, to the steady-state tolerance; rest is the single run's, bit for bit. (What
-/// the chunks save is measured on whole maps, where most failed warm starts are near misses,
-/// not on one start this far.)
-#[test]
-fn a_far_start_settles_where_integration_from_it_does() {
-    let model = paper_model().with_drive_hz(40.0);
-    let v = 40.0;
-    let orbit = model.integrate_from(v, ModalState::default()).unwrap();
-    let y = orbit.last_cycle[0].1;
-    let far = ModalState {
-        q: 2.0 * y.q,
-        q_dot: 2.0 * y.q_dot,
-    };
-    let settled = model.settle_from(v, far).unwrap();
-    let integrated = model.integrate_from(v, far).unwrap();
-    let rel = (settled.first_harmonic_m / integrated.first_harmonic_m - 1.0).abs();
-    assert!(
-        rel < 1e-6,
-        "settled {} against integrated {}",
-        settled.first_harmonic_m,
-        integrated.first_harmonic_m
-    );
-    let from_rest = model.settle_from(v, ModalState::default()).unwrap();
-    assert_eq!(from_rest, orbit);
-}
-
-/// A sweep step's guess only says where to start the shooting: a guess on the other stable
-/// branch of the jump region (the up sweep's orbit, the start on the down sweep's) leaves the
-/// step on the orbit its start settles on, the one `settle_from` finds; a guess a little off
-/// the start's own orbit finds that orbit to the steady-state tolerance.
-#[test]
-fn a_guess_on_the_other_branch_does_not_switch_branches() {
-    let model = paper_model();
-    let v = 90.0;
-    let sweep = frequency_sweep(
-        &model,
-        v,
-        &SweepSettings {
-            start_hz: 38.0,
-            end_hz: 56.0,
-            ..SweepSettings::default()
-        },
-    )
-    .unwrap();
-    let (i, up) = sweep
-        .up
-        .iter()
-        .enumerate()
-        .find(|(i, up)| {
-            let down = &sweep.down[sweep.down.len() - 1 - i];
-            up.first_harmonic_m > 1.5 * down.first_harmonic_m
-        })
-        .expect("a frequency where the branches coexist");
-    let down = &sweep.down[sweep.down.len() - 1 - i];
-    assert_eq!(up.drive_hz, down.drive_hz);
-    let at = model.with_drive_hz(up.drive_hz);
-    let own = at.settle_from(v, down.start).unwrap();
-    let guessed = at.settle_near(v, down.start, up.start).unwrap();
-    assert_eq!(guessed.first_harmonic_m, own.first_harmonic_m);
-    let near = ModalState {
-        q: 1.01 * down.start.q,
-        q_dot: 0.99 * down.start.q_dot,
-    };
-    let nearby = at.settle_near(v, down.start, near).unwrap();
-    let rel = (nearby.first_harmonic_m / own.first_harmonic_m - 1.0).abs();
-    assert!(rel < 1e-6, "{rel}");
-    let upper = at.settle_near(v, up.start, down.start).unwrap();
-    assert_eq!(
-        upper.first_harmonic_m,
-        at.settle_from(v, up.start).unwrap().first_harmonic_m
-    );
 }
