@@ -8,7 +8,8 @@ on the module's bytes and the compiler named, so it is a reproducible, committed
 `make figures`; the file is rewritten only when its content changes.
 
 The header also records a digest of the sources the module is built from (`--sources`:
-files and folders, relative to the working directory; `tests` folders and `target` skipped).
+files and folders, relative to the working directory; `tests` folders, `tests.rs` files (the
+`#[cfg(test)]` modules, never in the module) and `target` skipped).
 On a machine that cannot build the module (no wasm32 target, no pinned compiler), `--check`
 compares the committed module's digest with the sources': equal, the committed module is the
 build of these sources and is kept; different, the module is stale and the run fails.
@@ -37,7 +38,7 @@ def sources_digest(roots):
             continue
         for folder, dirs, names in os.walk(root):
             dirs[:] = sorted(d for d in dirs if d not in ("tests", "target"))
-            files.extend(os.path.join(folder, n) for n in names)
+            files.extend(os.path.join(folder, n) for n in names if n != "tests.rs")
     h = hashlib.sha256()
     for path in sorted(set(os.path.normpath(f).replace(os.sep, "/") for f in files)):
         with open(path, "rb") as f:
