@@ -76,16 +76,24 @@ LISTING_RE = re.compile(r"^```[^\n]*\n\{\{#include \.\./\.\./(src/[^:}]+):([^}]+
 MIN_LINKED_WORKS = 8
 
 
+def markdown_sources(src_dir, recursive=False):
+    """(path, text) of the book's Markdown sources, in sorted order: the chapters in `src_dir`,
+    and with `recursive` the files under it too (the generated fragments)."""
+    if recursive:
+        paths = sorted(os.path.join(root, n) for root, _dirs, files in os.walk(src_dir)
+                       for n in files if n.endswith(".md"))
+    else:
+        paths = [os.path.join(src_dir, n) for n in sorted(os.listdir(src_dir)) if n.endswith(".md")]
+    for path in paths:
+        with open(path, encoding="utf-8") as f:
+            yield path, f.read()
+
+
 def check_listings(src_dir, problems):
     """Every listing names its file and anchor just before its code block (or in the summary of
     the <details> that folds it)."""
     count = 0
-    for name in sorted(os.listdir(src_dir)):
-        if not name.endswith(".md"):
-            continue
-        path = os.path.join(src_dir, name)
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
+    for path, text in markdown_sources(src_dir):
         for m in LISTING_RE.finditer(text):
             count += 1
             before = text[:m.start()].rstrip().splitlines()
@@ -117,10 +125,9 @@ def check_bibliography(src_dir, problems):
     if linked < MIN_LINKED_WORKS:
         problems.add(os.path.relpath(path), f"only {linked} work(s) with a DOI or a stable link (need {MIN_LINKED_WORKS})")
     cited = set()
-    for name in os.listdir(src_dir):
-        if name.endswith(".md") and name != "bibliography.md":
-            with open(os.path.join(src_dir, name), encoding="utf-8") as f:
-                cited.update(re.findall(r"bibliography\.md#([A-Za-z0-9_-]+)", f.read()))
+    for chapter, text in markdown_sources(src_dir):
+        if os.path.basename(chapter) != "bibliography.md":
+            cited.update(re.findall(r"bibliography\.md#([A-Za-z0-9_-]+)", text))
     for i in ids:
         if i not in cited:
             problems.add(os.path.relpath(path), f"entry `{i}` is cited from no chapter")
@@ -131,32 +138,27 @@ def check_bibliography(src_dir, problems):
 
 def check_includes(src_dir, problems):
     count = 0
-    for root, _dirs, files in os.walk(src_dir):
-        for name in sorted(files):
-            if not name.endswith(".md"):
+    for md_path, text in markdown_sources(src_dir, recursive=True):
+        root = os.path.dirname(md_path)
+        for m in INCLUDE_RE.finditer(text):
+            count += 1
+            line_no = text.count("\n", 0, m.start()) + 1
+            where = f"{os.path.relpath(md_path)}:{line_no}"
+            arg = m.group(2)
+            path, _, selector = arg.partition(":")
+            target = os.path.normpath(os.path.join(root, path))
+            if not os.path.isfile(target):
+                problems.add(where, f"{{{{#{m.group(1)} {arg}}}}}: file {os.path.relpath(target)} does not exist")
                 continue
-            md_path = os.path.join(root, name)
-            with open(md_path, encoding="utf-8") as f:
-                text = f.read()
-            for m in INCLUDE_RE.finditer(text):
-                count += 1
-                line_no = text.count("\n", 0, m.start()) + 1
-                where = f"{os.path.relpath(md_path)}:{line_no}"
-                arg = m.group(2)
-                path, _, selector = arg.partition(":")
-                target = os.path.normpath(os.path.join(root, path))
-                if not os.path.isfile(target):
-                    problems.add(where, f"{{{{#{m.group(1)} {arg}}}}}: file {os.path.relpath(target)} does not exist")
-                    continue
-                if not selector or re.fullmatch(r"[0-9]*(:[0-9]*)?", selector):
-                    continue  # whole file or a line range
-                anchor = selector.split(":")[0]
-                with open(target, encoding="utf-8", errors="replace") as f:
-                    body = anchor_lines(f.read().splitlines(), anchor)
-                if body is None:
-                    problems.add(where, f"{{{{#{m.group(1)} {arg}}}}}: no `ANCHOR: {anchor}` in {os.path.relpath(target)}")
-                elif not any(line.strip() for line in body):
-                    problems.add(where, f"{{{{#{m.group(1)} {arg}}}}}: anchor `{anchor}` in {os.path.relpath(target)} is empty")
+            if not selector or re.fullmatch(r"[0-9]*(:[0-9]*)?", selector):
+                continue  # whole file or a line range
+            anchor = selector.split(":")[0]
+            with open(target, encoding="utf-8", errors="replace") as f:
+                body = anchor_lines(f.read().splitlines(), anchor)
+            if body is None:
+                problems.add(where, f"{{{{#{m.group(1)} {arg}}}}}: no `ANCHOR: {anchor}` in {os.path.relpath(target)}")
+            elif not any(line.strip() for line in body):
+                problems.add(where, f"{{{{#{m.group(1)} {arg}}}}}: anchor `{anchor}` in {os.path.relpath(target)} is empty")
     return count
 
 

@@ -148,7 +148,7 @@ impl ModelForm {
     ) -> Result<Option<Box<dyn StructuralForm + 'a>>> {
         Ok(match *self {
             ModelForm::Single => None,
-            ModelForm::Modes { n } => Some(Box::new(modes::ModesForm::new(model, n)?)),
+            ModelForm::Modes { n } => Some(Box::new(modes::ModesForm::new(model, n))),
             ModelForm::Exact { links } => Some(Box::new(exact::ExactForm::new(model, links)?)),
         })
     }
@@ -181,6 +181,8 @@ fn judged_validity(model: &StructuralModel, tip: &JudgedTip) -> Validity {
 }
 
 impl FormResult {
+    /// The result of a better form's `tip`: its flapping angles (tan β = v(l)/l and, for the
+    /// exact wing, the chord's) and its verdict ([`judged_validity`]).
     fn new(model: &StructuralModel, tip: &JudgedTip) -> Self {
         Self {
             voltage_v: tip.voltage_v,

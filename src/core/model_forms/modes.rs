@@ -8,30 +8,29 @@ use piezowing_model::structure::multimode::{modal_convergence_check, MultiModeMo
 use super::{JudgedTip, StructuralForm, SweptTip, UpAndDown};
 use crate::beyond::{modal_convergence_at_drive, modes_at_drive};
 
-/// N Galerkin functions of a configuration (N − 1 stepped modes and the static correction).
+/// N Galerkin functions of a configuration (N − 1 stepped modes and the static correction),
+/// N ≥ 2. Each question builds the models it needs (the steady states N = 1..=N, the response
+/// N and N − 1).
 pub struct ModesForm<'a> {
     model: &'a StructuralModel,
     n: usize,
-    modes: MultiModeModel,
-    fewer: MultiModeModel,
 }
 
 impl<'a> ModesForm<'a> {
-    /// The N- and (N − 1)-mode models of `model` (N ≥ 2).
-    pub fn new(model: &'a StructuralModel, n: usize) -> Result<Self> {
-        Ok(Self {
-            model,
-            n,
-            modes: MultiModeModel::from_structural(model, n)?,
-            fewer: MultiModeModel::from_structural(model, n - 1)?,
-        })
+    pub fn new(model: &'a StructuralModel, n: usize) -> Self {
+        Self { model, n }
     }
 
-    /// The response of `modes` at `voltage_v` over `grid`, judged against `fewer`'s on the
-    /// same sweep.
-    fn swept(&self, voltage_v: f64, grid: &[f64]) -> Result<Vec<SweptTip>> {
-        let now = self.modes.frequency_response(voltage_v, grid)?;
-        let before = self.fewer.frequency_response(voltage_v, grid)?;
+    /// The response of the N-mode model `modes` at `voltage_v` over `grid`, judged against
+    /// the (N − 1)-mode `fewer`'s on the same sweep.
+    fn swept(
+        modes: &MultiModeModel,
+        fewer: &MultiModeModel,
+        voltage_v: f64,
+        grid: &[f64],
+    ) -> Result<Vec<SweptTip>> {
+        let now = modes.frequency_response(voltage_v, grid)?;
+        let before = fewer.frequency_response(voltage_v, grid)?;
         now.iter()
             .zip(&before)
             .map(|(p, q)| {
@@ -91,10 +90,12 @@ impl StructuralForm for ModesForm<'_> {
     }
 
     fn frequency_response(&self, voltage_v: f64, frequencies_hz: &[f64]) -> Result<UpAndDown> {
+        let modes = MultiModeModel::from_structural(self.model, self.n)?;
+        let fewer = MultiModeModel::from_structural(self.model, self.n - 1)?;
         let down_hz: Vec<f64> = frequencies_hz.iter().rev().copied().collect();
         Ok(UpAndDown {
-            up: self.swept(voltage_v, frequencies_hz)?,
-            down: self.swept(voltage_v, &down_hz)?,
+            up: Self::swept(&modes, &fewer, voltage_v, frequencies_hz)?,
+            down: Self::swept(&modes, &fewer, voltage_v, &down_hz)?,
         })
     }
 }
